@@ -1,0 +1,15 @@
+"""The math layer: Reeds-Shepp solver and path model (numpy and numba only)."""
+
+from .path import Path, Segment, normalize_angle
+from .solver import SolveStats, distance, distances, shortest_path, solve_stats
+
+__all__ = [
+    "Path",
+    "Segment",
+    "SolveStats",
+    "distance",
+    "distances",
+    "normalize_angle",
+    "shortest_path",
+    "solve_stats",
+]

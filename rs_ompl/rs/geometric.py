@@ -1,0 +1,332 @@
+"""The geometric solver of Section IV (Wang, Chen, Soueres), compiled with numba.
+
+Step 1 maps the goal into Q1- (:func:`rs_ompl.rs.symmetry.reduce_to_q1`, Table II). Step 2
+evaluates only the Table III types whose interval of validity contains theta, grouped by the
+three cases of Section IV, and keeps the shortest feasible one. Step 3 maps the word back
+(Table II again, in :mod:`rs_ompl.rs.solver`).
+
+Everything here works at unit turning radius with the start at the origin, heading 0. Each
+type's closed form is derived in ``docs/solver.md`` from the centres of the turning circles:
+the left circle of a pose ``(x, y, h)`` is centred at ``(x - sin h, y + cos h)``, the right one
+at ``(x + sin h, y - cos h)``; consecutive arcs of a path touch, so their centres are 2 apart,
+and a straight piece is a common tangent.
+
+Table III in our steering notation (the paper's backward letters swapped):
+
+    id  paper word            ours                     case           theta interval
+    1   L+ S+ R+              L+ S+ R+                 beta = pi/2    [-pi/2, 0]
+    2   R+ S+ R+              R+ S+ R+                 beta = pi/2    [-pi, 0]
+    3   L+ S+ R+pi/2 R-       L+ S+ R+pi/2 L-          beta = pi/2    [-pi, 0]
+    4   R+ S+ R+pi/2 R-       R+ S+ R+pi/2 L-          beta = pi/2    [-pi, -pi/2]
+    5   L- L+pi/2 S+ R+pi/2 R-  R- L+pi/2 S+ R+pi/2 L-  beta = pi/2    [-2 arccot 2, 0]
+    6   L+ R+b R-             L+ R+b L-                beta in (0,pi/2) [-pi, 0]
+    7   L+ R+b R-b L-         L+ R+b L-b R-            beta in (0,pi/2) [-2pi/3, 0]
+    8   L- L+b R+b R-         R- L+b R+b L-            beta in (0,pi/2) [-pi/3, 0]
+    9   R+ R- R+              R+ L- R+                 kappa = 0      [-pi, 0]
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .symmetry import reduce_to_q1
+
+TWO_PI = 2.0 * math.pi
+HALF_PI = 0.5 * math.pi
+# Feasibility tolerance at family borders (unit radius): a candidate whose existence condition
+# fails by less than this is clamped onto the border instead of being dropped, so no goal on a
+# border falls into a gap between two families. Clamping moves the end by at most ~1e-10.
+FEAS_TOL = 1e-10
+# A wrapped angle this close to 2 pi is a rounding artefact of an angle that is really 0.
+ANGLE_TOL = 1e-12
+# Tolerance on the Table III theta intervals (radians).
+THETA_TOL = 1e-9
+
+# (steer, gear) of each type, ids as in the module docstring (index 0 unused).
+PATTERNS = (
+    (),
+    (("L", 1), ("S", 1), ("R", 1)),
+    (("R", 1), ("S", 1), ("R", 1)),
+    (("L", 1), ("S", 1), ("R", 1), ("L", -1)),
+    (("R", 1), ("S", 1), ("R", 1), ("L", -1)),
+    (("R", -1), ("L", 1), ("S", 1), ("R", 1), ("L", -1)),
+    (("L", 1), ("R", 1), ("L", -1)),
+    (("L", 1), ("R", 1), ("L", -1), ("R", -1)),
+    (("R", -1), ("L", 1), ("R", 1), ("L", -1)),
+    (("R", 1), ("L", -1), ("R", 1)),
+)
+PAPER_WORDS = (
+    "",
+    "L+ S+ R+",
+    "R+ S+ R+",
+    "L+ S+ R+pi/2 R-",
+    "R+ S+ R+pi/2 R-",
+    "L- L+pi/2 S+ R+pi/2 R-",
+    "L+ R+b R-",
+    "L+ R+b R-b L-",
+    "L- L+b R+b R-",
+    "R+ R- R+",
+)
+CASES = ("", *("beta = pi/2",) * 5, *("beta in (0, pi/2)",) * 3, "kappa = 0")
+# Table III intervals of validity of theta (radians).
+ARCCOT2 = math.atan(0.5)
+INTERVALS = (
+    (0.0, 0.0),
+    (-HALF_PI, 0.0),
+    (-math.pi, 0.0),
+    (-math.pi, 0.0),
+    (-math.pi, -HALF_PI),
+    (-2.0 * ARCCOT2, 0.0),
+    (-math.pi, 0.0),
+    (-2.0 * math.pi / 3.0, 0.0),
+    (-math.pi / 3.0, 0.0),
+    (-math.pi, 0.0),
+)
+_LO = np.array([lo for lo, _ in INTERVALS])
+_HI = np.array([hi for _, hi in INTERVALS])
+INF = math.inf
+
+
+@njit(cache=True, inline="always")
+def _wrap(a: float) -> float:
+    """An arc angle in ``[0, 2 pi)``; rounding noise just below 2 pi becomes 0."""
+    r = a % TWO_PI
+    return 0.0 if r > TWO_PI - ANGLE_TOL else r
+
+
+# --- Case beta = pi/2: types 1-5 (S piece; the switching vector stops on the phi axis) ------
+
+
+@njit(cache=True, inline="always")
+def _t1_lsr(lx, ly, rx, ry, phi):
+    """L+a S+s R+b: inner tangent from the start's left circle to the goal's right circle."""
+    dx, dy = rx, ry - 1.0
+    d2 = dx * dx + dy * dy
+    if d2 < 4.0 - FEAS_TOL:
+        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
+    s = math.sqrt(max(d2 - 4.0, 0.0))
+    a = _wrap(math.atan2(dy, dx) + math.atan2(2.0, s))
+    b = _wrap(a - phi)
+    return a + s + b, a, s, b, 0.0, 0.0
+
+
+@njit(cache=True, inline="always")
+def _t2_rsr(lx, ly, rx, ry, phi):
+    """R+a S+s R+b: outer tangent between the two right circles."""
+    dx, dy = rx, ry + 1.0
+    s = math.sqrt(dx * dx + dy * dy)
+    h = math.atan2(dy, dx) if s > 0.0 else 0.0
+    a = _wrap(-h)
+    b = _wrap(h - phi)
+    return a + s + b, a, s, b, 0.0, 0.0
+
+
+@njit(cache=True, inline="always")
+def _t3_lsrl(lx, ly, rx, ry, phi):
+    """L+a S+s R+pi/2 L-b: the goal's left centre is at R(a) (s + 2, -2) from the start's."""
+    dx, dy = lx, ly - 1.0
+    d2 = dx * dx + dy * dy
+    if d2 < 8.0 - FEAS_TOL:
+        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
+    s = max(math.sqrt(max(d2 - 4.0, 0.0)) - 2.0, 0.0)
+    a = _wrap(math.atan2(dy, dx) + math.atan2(2.0, s + 2.0))
+    b = _wrap(a - HALF_PI - phi)
+    return a + s + HALF_PI + b, a, s, HALF_PI, b, 0.0
+
+
+@njit(cache=True, inline="always")
+def _t4_rsrl(lx, ly, rx, ry, phi):
+    """R+a S+s R+pi/2 L-b: the goal's left centre is s + 2 from the start's right centre."""
+    dx, dy = lx, ly + 1.0
+    d = math.sqrt(dx * dx + dy * dy)
+    if d < 2.0 - FEAS_TOL:
+        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
+    s = max(d - 2.0, 0.0)
+    h = math.atan2(dy, dx)
+    a = _wrap(-h)
+    b = _wrap(h - HALF_PI - phi)
+    return a + s + HALF_PI + b, a, s, HALF_PI, b, 0.0
+
+
+@njit(cache=True, inline="always")
+def _t5_rlsrl(lx, ly, rx, ry, phi):
+    """R-a L+pi/2 S+s R+pi/2 L-b: goal left centre at R(a + pi/2) (s + 4, -2) from start right."""
+    dx, dy = lx, ly + 1.0
+    d2 = dx * dx + dy * dy
+    if d2 < 20.0 - FEAS_TOL:
+        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
+    s = max(math.sqrt(max(d2 - 4.0, 0.0)) - 4.0, 0.0)
+    a = _wrap(math.atan2(dy, dx) + math.atan2(2.0, s + 4.0) - HALF_PI)
+    b = _wrap(a - phi)
+    return a + HALF_PI + s + HALF_PI + b, a, HALF_PI, s, HALF_PI, b
+
+
+# --- Case beta in (0, pi/2): types 6-8 (equation (13) and the CCCC pair) --------------------
+
+
+@njit(cache=True, inline="always")
+def _t6_lrl(lx, ly, rx, ry, phi):
+    """L+a R+b L-c, equation (13): an isosceles triangle of centres with sides 2, 2, d."""
+    dx, dy = lx, ly - 1.0
+    d = math.sqrt(dx * dx + dy * dy)
+    if d > 4.0 + FEAS_TOL:
+        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
+    beta = 2.0 * math.asin(min(0.25 * d, 1.0))
+    a = _wrap(math.atan2(dy, dx) + 0.5 * beta)
+    c = _wrap(a - beta - phi)
+    return a + beta + c, a, beta, c, 0.0, 0.0
+
+
+@njit(cache=True, inline="always")
+def _t7_lrlr(lx, ly, rx, ry, phi):
+    """L+a R+b L-b R-c: the goal's right centre is at 2 (1 - 2 cos b) along a - b + pi/2.
+
+    Both roots of ``d = 2 |1 - 2 cos b|`` are tried (b <= pi/3 and b >= pi/3).
+    """
+    dx, dy = rx, ry - 1.0
+    d = math.sqrt(dx * dx + dy * dy)
+    h = math.atan2(dy, dx) if d > 0.0 else 0.0
+    best = INF
+    ra = rb = rc = 0.0
+    if d <= 2.0 + FEAS_TOL:  # 1 - 2 cos b = -d/2
+        b = math.acos(min(0.5 + 0.25 * d, 1.0))
+        a = _wrap(h + HALF_PI + b)
+        c = _wrap(phi - a + 2.0 * b)
+        best, ra, rb, rc = a + 2.0 * b + c, a, b, c
+    if d <= 6.0 + FEAS_TOL:  # 1 - 2 cos b = +d/2
+        b = math.acos(max(0.5 - 0.25 * d, -1.0))
+        a = _wrap(h - HALF_PI + b)
+        c = _wrap(phi - a + 2.0 * b)
+        if a + 2.0 * b + c < best:
+            best, ra, rb, rc = a + 2.0 * b + c, a, b, c
+    return best, ra, rb, rb, rc, 0.0
+
+
+@njit(cache=True, inline="always")
+def _t8_rlrl(lx, ly, rx, ry, phi):
+    """R-a L+b R+b L-c: d^2 = 20 - 16 cos b between the start's right and goal's left centres."""
+    dx, dy = lx, ly + 1.0
+    d2 = dx * dx + dy * dy
+    if d2 < 4.0 - FEAS_TOL or d2 > 20.0 + FEAS_TOL:
+        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
+    cb = min(max((20.0 - d2) / 16.0, 0.0), 1.0)
+    b = math.acos(cb)
+    a = _wrap(math.atan2(dy, dx) - HALF_PI + math.atan2(math.sin(b), 2.0 - cb))
+    c = _wrap(a - phi)
+    return a + 2.0 * b + c, a, b, b, c, 0.0
+
+
+# --- Case kappa = 0: type 9 (equation (14)) --------------------------------------------------
+
+
+@njit(cache=True, inline="always")
+def _t9_rlr(lx, ly, rx, ry, phi):
+    """R+a L-b R+c, equation (14): the heading turns clockwise all the way."""
+    dx, dy = rx, ry + 1.0
+    d = math.sqrt(dx * dx + dy * dy)
+    if d > 4.0 + FEAS_TOL:
+        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
+    b = 2.0 * math.asin(min(0.25 * d, 1.0))
+    h = math.atan2(dy, dx) if d > 0.0 else 0.0
+    a = _wrap(math.pi - 0.5 * b - h)
+    c = _wrap(-phi - a - b)
+    return a + b + c, a, b, c, 0.0, 0.0
+
+
+@njit(cache=True)
+def _candidate(k, lx, ly, rx, ry, phi):
+    if k == 1:
+        return _t1_lsr(lx, ly, rx, ry, phi)
+    if k == 2:
+        return _t2_rsr(lx, ly, rx, ry, phi)
+    if k == 3:
+        return _t3_lsrl(lx, ly, rx, ry, phi)
+    if k == 4:
+        return _t4_rsrl(lx, ly, rx, ry, phi)
+    if k == 5:
+        return _t5_rlsrl(lx, ly, rx, ry, phi)
+    if k == 6:
+        return _t6_lrl(lx, ly, rx, ry, phi)
+    if k == 7:
+        return _t7_lrlr(lx, ly, rx, ry, phi)
+    if k == 8:
+        return _t8_rlrl(lx, ly, rx, ry, phi)
+    return _t9_rlr(lx, ly, rx, ry, phi)
+
+
+@njit(cache=True)
+def solve_q1(x, y, phi, lo, hi):
+    """Step 2: the shortest Table III type valid for ``phi`` that reaches ``(x, y, phi)`` in Q1-.
+
+    Returns ``(type, length, l0..l4, evaluated)``; lengths at unit radius.
+    """
+    sp = math.sin(phi)
+    cp = math.cos(phi)
+    lx, ly = x - sp, y + cp  # the goal's left circle centre
+    rx, ry = x + sp, y - cp  # the goal's right circle centre
+    best_k = 0
+    best = (INF, 0.0, 0.0, 0.0, 0.0, 0.0)
+    evaluated = 0
+    for k in range(1, 10):
+        if phi < lo[k] - THETA_TOL or phi > hi[k] + THETA_TOL:
+            continue
+        evaluated += 1
+        cand = _candidate(k, lx, ly, rx, ry, phi)
+        if cand[0] < best[0]:
+            best = cand
+            best_k = k
+    return best_k, best[0], best[1], best[2], best[3], best[4], best[5], evaluated
+
+
+@njit(cache=True, inline="always")
+def _relative(x0, y0, t0, x1, y1, t1, radius):
+    """The goal in the start's frame at unit radius, heading in ``(-pi, pi]``."""
+    c = math.cos(t0)
+    s = math.sin(t0)
+    dx = x1 - x0
+    dy = y1 - y0
+    x = (c * dx + s * dy) / radius
+    y = (-s * dx + c * dy) / radius
+    phi = (t1 - t0) % TWO_PI  # in [0, 2 pi); then into (-pi, pi]
+    if phi > math.pi:
+        phi -= TWO_PI
+    return x, y, phi
+
+
+@njit(cache=True)
+def solve(x0, y0, t0, x1, y1, t1, radius, lo, hi):
+    """Full solve of one pair: ``(type, code, length, l0..l4, evaluated, phi_q1)``, unit radius."""
+    x, y, phi = _relative(x0, y0, t0, x1, y1, t1, radius)
+    qx, qy, qphi, code = reduce_to_q1(x, y, phi)
+    k, length, l0, l1, l2, l3, l4, n = solve_q1(qx, qy, qphi, lo, hi)
+    return k, code, length, l0, l1, l2, l3, l4, n, qphi
+
+
+@njit(cache=True)
+def distance_one(x0, y0, t0, x1, y1, t1, radius, lo, hi):
+    """The optimal length in metres of one pair."""
+    x, y, phi = _relative(x0, y0, t0, x1, y1, t1, radius)
+    qx, qy, qphi, _ = reduce_to_q1(x, y, phi)
+    return solve_q1(qx, qy, qphi, lo, hi)[1] * radius
+
+
+@njit(cache=True, parallel=True)
+def distance_many(starts, goals, radius, lo, hi):
+    """Optimal lengths in metres of broadcast ``(N, 3)`` start and goal arrays (rows 1 or N)."""
+    n = max(starts.shape[0], goals.shape[0])
+    si = 1 if starts.shape[0] > 1 else 0
+    gi = 1 if goals.shape[0] > 1 else 0
+    out = np.empty(n)
+    for i in prange(n):
+        a = starts[i * si]
+        b = goals[i * gi]
+        out[i] = distance_one(a[0], a[1], a[2], b[0], b[1], b[2], radius, lo, hi)
+    return out
+
+
+def interval_arrays():
+    """The Table III interval arrays the kernels take (lower and upper bounds per type)."""
+    return _LO, _HI

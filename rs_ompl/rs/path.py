@@ -1,0 +1,197 @@
+"""The path model: segments, closed-form integration, sampling.
+
+Conventions (see ``docs/solver.md``):
+
+* a pose is ``(x, y, yaw)`` in metres and radians, the midpoint of the rear axle;
+* a segment is ``(steer, gear, length)``: ``steer`` is the steering direction ``"L"``, ``"S"``
+  or ``"R"`` (Reeds-Shepp 1990 and OMPL), ``gear`` is +1 (forward) or -1 (backward) and
+  ``length`` is the arc length in metres, never negative;
+* along a segment the heading changes at ``gear * k / turning_radius`` radians per metre, with
+  ``k = +1`` for ``L``, ``-1`` for ``R`` and ``0`` for ``S``.
+
+The paper names pieces by the sign of the angular velocity instead of the steering direction,
+so its backward L is our backward R. :attr:`Path.paper_word` renders that notation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+TWO_PI = 2.0 * math.pi
+STEER_SIGN = {"L": 1, "S": 0, "R": -1}
+
+
+def normalize_angle(angle: float) -> float:
+    """Return ``angle`` (radians) wrapped into ``(-pi, pi]``."""
+    a = math.remainder(angle, TWO_PI)
+    return math.pi if a <= -math.pi else a
+
+
+def normalize_angles(angles: np.ndarray) -> np.ndarray:
+    """Vectorised :func:`normalize_angle`."""
+    a = np.remainder(angles + math.pi, TWO_PI) - math.pi
+    return np.where(a <= -math.pi, math.pi, a)
+
+
+@dataclass(frozen=True, slots=True)
+class Segment:
+    """One piece of a Reeds-Shepp path.
+
+    ``steer``: ``"L"``, ``"S"`` or ``"R"`` (steering direction); ``gear``: +1 forward, -1
+    backward; ``length``: arc length in metres (>= 0).
+    """
+
+    steer: str
+    gear: int
+    length: float
+
+    def __str__(self) -> str:
+        return f"{self.steer}{'+' if self.gear > 0 else '-'}"
+
+    @property
+    def paper_letter(self) -> str:
+        """The letter in the paper's notation (sign of the angular velocity)."""
+        if self.steer == "S" or self.gear > 0:
+            return self.steer
+        return "R" if self.steer == "L" else "L"
+
+
+def advance(pose: tuple[float, float, float], seg: Segment, s: float, radius: float):
+    """The pose reached from ``pose`` after ``s`` metres along segment ``seg`` (closed form)."""
+    x, y, h = pose
+    k = STEER_SIGN[seg.steer]
+    g = seg.gear
+    if k == 0:
+        return (x + g * s * math.cos(h), y + g * s * math.sin(h), h)
+    h1 = h + g * k * s / radius
+    rk = radius * k
+    return (x + rk * (math.sin(h1) - math.sin(h)), y - rk * (math.cos(h1) - math.cos(h)), h1)
+
+
+def _advance_many(pose, seg: Segment, s: np.ndarray, radius: float) -> np.ndarray:
+    """Vectorised :func:`advance` for many arc lengths ``s`` along one segment."""
+    x, y, h = pose
+    k = STEER_SIGN[seg.steer]
+    g = seg.gear
+    out = np.empty((s.size, 3))
+    if k == 0:
+        out[:, 0] = x + g * s * math.cos(h)
+        out[:, 1] = y + g * s * math.sin(h)
+        out[:, 2] = h
+        return out
+    h1 = h + g * k * s / radius
+    rk = radius * k
+    out[:, 0] = x + rk * (np.sin(h1) - math.sin(h))
+    out[:, 1] = y - rk * (np.cos(h1) - math.cos(h))
+    out[:, 2] = h1
+    return out
+
+
+@dataclass(frozen=True, slots=True)
+class Path:
+    """An immutable Reeds-Shepp path from ``start`` to ``goal``.
+
+    ``segments`` are in metres for the given ``turning_radius`` (metres). ``start`` and ``goal``
+    are the poses the path was solved for, yaw normalised to ``(-pi, pi]``.
+    """
+
+    start: tuple[float, float, float]
+    goal: tuple[float, float, float]
+    turning_radius: float
+    segments: tuple[Segment, ...]
+    _knots: tuple = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        knots = [tuple(self.start)]
+        for seg in self.segments:
+            knots.append(advance(knots[-1], seg, seg.length, self.turning_radius))
+        object.__setattr__(self, "_knots", tuple(knots))
+
+    @property
+    def length(self) -> float:
+        """Total arc length in metres."""
+        return math.fsum(seg.length for seg in self.segments)
+
+    @property
+    def word(self) -> str:
+        """The word in steering notation, e.g. ``"L- S- R- L+"``."""
+        return " ".join(str(seg) for seg in self.segments)
+
+    @property
+    def paper_word(self) -> str:
+        """The word in the paper's notation (letters name the sign of the angular velocity)."""
+        return " ".join(
+            f"{seg.paper_letter}{'+' if seg.gear > 0 else '-'}" for seg in self.segments
+        )
+
+    @property
+    def cusps(self) -> int:
+        """Number of gear changes between consecutive segments of non-zero length."""
+        gears = [seg.gear for seg in self.segments if seg.length > 0.0]
+        return sum(1 for a, b in zip(gears, gears[1:], strict=False) if a != b)
+
+    @property
+    def end(self) -> tuple[float, float, float]:
+        """The end pose integrated in closed form from the segments (yaw in ``(-pi, pi]``)."""
+        x, y, h = self._knots[-1]
+        return (x, y, normalize_angle(h))
+
+    def pose_at(self, s: float) -> tuple[float, float, float]:
+        """The pose after ``s`` metres along the path; ``s`` is clamped to ``[0, length]``.
+
+        ``pose_at(length)`` is exactly ``goal``.
+        """
+        s = float(s)
+        if not math.isfinite(s):
+            raise ValueError(f"s must be finite, got {s!r}")
+        total = self.length
+        if s >= total:
+            return tuple(self.goal)
+        if s <= 0.0:
+            return tuple(self.start)
+        for seg, knot in zip(self.segments, self._knots, strict=False):
+            if s <= seg.length:
+                x, y, h = advance(knot, seg, s, self.turning_radius)
+                return (x, y, normalize_angle(h))
+            s -= seg.length
+        return tuple(self.goal)  # pragma: no cover - rounding at the very end
+
+    def sample(self, step: float) -> np.ndarray:
+        """Poses every ``step`` metres or less, as an ``(N, 3)`` array.
+
+        Every segment boundary (including each cusp) is a sample; the first row is exactly
+        ``start`` and the last row exactly ``goal``. Consecutive rows are at most ``step``
+        metres apart along the path.
+        """
+        step = float(step)
+        if not (math.isfinite(step) and step > 0.0):
+            raise ValueError(f"step must be finite and positive, got {step!r}")
+        pieces = [np.asarray([self.start], dtype=float)]
+        for seg, knot in zip(self.segments, self._knots, strict=False):
+            if seg.length <= 0.0:
+                continue
+            n = max(1, math.ceil(seg.length / step))
+            s = np.linspace(0.0, seg.length, n + 1)[1:]
+            pieces.append(_advance_many(knot, seg, s, self.turning_radius))
+        out = np.concatenate(pieces)
+        out[:, 2] = normalize_angles(out[:, 2])
+        out[-1] = self.goal
+        return out
+
+    def to_dict(self) -> dict:
+        """A JSON-ready description of the path."""
+        return {
+            "start": list(self.start),
+            "goal": list(self.goal),
+            "turning_radius": self.turning_radius,
+            "length": self.length,
+            "word": self.word,
+            "paper_word": self.paper_word,
+            "cusps": self.cusps,
+            "segments": [
+                {"steer": s.steer, "gear": s.gear, "length": s.length} for s in self.segments
+            ],
+        }

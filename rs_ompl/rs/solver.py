@@ -1,0 +1,101 @@
+"""Public solver API: ``shortest_path``, ``distance``, ``distances``, ``solve_stats``.
+
+Turning radius and poses are in metres (yaw in radians); the kernels in
+:mod:`rs_ompl.rs.geometric` work at unit radius in the start's frame.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import geometric as geo
+from .path import Path, Segment, normalize_angle
+from .symmetry import apply_transform, transform_name
+from .validate import as_pose, as_pose_array, as_radius
+
+_LO, _HI = geo.interval_arrays()
+
+
+@dataclass(frozen=True, slots=True)
+class SolveStats:
+    """How one query was solved (Section IV).
+
+    ``case``: ``"beta = pi/2"``, ``"beta in (0, pi/2)"`` or ``"kappa = 0"``; ``paper_type``: the
+    Table III type in the paper's notation; ``transform``: the Table II transform, e.g.
+    ``"-(lr(w))"``; ``theta_q1``: theta of the goal after Step 1 (radians); ``candidates``: the
+    number of Table III types evaluated. For the beta = pi/2 case, ``theta0`` and ``psi_s`` are
+    the switching-vector parameters of equation (12) (radians, unit radius), else ``None``.
+    """
+
+    case: str
+    paper_type: str
+    type_id: int
+    transform: str
+    theta_q1: float
+    candidates: int
+    theta0: float | None = None
+    psi_s: float | None = None
+
+
+def _solve(start, goal, turning_radius):
+    x0, y0, t0 = as_pose(start, "start")
+    x1, y1, t1 = as_pose(goal, "goal")
+    r = as_radius(turning_radius)
+    k, code, _, l0, l1, l2, l3, l4, n, qphi = geo.solve(x0, y0, t0, x1, y1, t1, r, _LO, _HI)
+    lengths = (l0, l1, l2, l3, l4)
+    q1 = [Segment(st, g, lengths[j] * r) for j, (st, g) in enumerate(geo.PATTERNS[k])]
+    segments = tuple(apply_transform(q1, code))
+    path = Path((x0, y0, normalize_angle(t0)), (x1, y1, normalize_angle(t1)), r, segments)
+    return path, k, code, n, qphi, lengths
+
+
+def shortest_path(start, goal, turning_radius: float = 1.0, explain: bool = False):
+    """The time-optimal (shortest) Reeds-Shepp path from ``start`` to ``goal``.
+
+    ``start``, ``goal``: ``(x, y, yaw)`` in metres and radians (any yaw); ``turning_radius`` in
+    metres. Returns a :class:`Path`, or ``(Path, SolveStats)`` with ``explain=True``.
+    """
+    path, k, code, n, qphi, lengths = _solve(start, goal, turning_radius)
+    if not explain:
+        return path
+    theta0 = psi_s = None
+    if geo.CASES[k] == "beta = pi/2":
+        # The S piece runs along theta0 - pi/2 (omega rests on the negative phi axis), and by
+        # (6) at t = 0 with lambda0 = 1, |psi_s| = 1 - |sin theta0|, its sign fixing v_s = -sign.
+        heading_s = {1: lengths[0], 2: -lengths[0], 3: lengths[0], 4: -lengths[0],
+                     5: lengths[0] + 0.5 * math.pi}[k]
+        theta0 = normalize_angle(heading_s + 0.5 * math.pi)
+        first = geo.PATTERNS[k][0]
+        v_s = (1 if first[0] == "L" else -1) * first[1]
+        psi_s = -v_s * (1.0 - abs(math.sin(theta0)))
+    stats = SolveStats(geo.CASES[k], geo.PAPER_WORDS[k], k, transform_name(code), qphi, n,
+                       theta0, psi_s)
+    return path, stats
+
+
+def solve_stats(start, goal, turning_radius: float = 1.0) -> SolveStats:
+    """How the geometric solver handled one query (see :class:`SolveStats`)."""
+    return shortest_path(start, goal, turning_radius, explain=True)[1]
+
+
+def distance(start, goal, turning_radius: float = 1.0) -> float:
+    """Length in metres of the shortest Reeds-Shepp path (equals ``shortest_path(...).length``)."""
+    x0, y0, t0 = as_pose(start, "start")
+    x1, y1, t1 = as_pose(goal, "goal")
+    r = as_radius(turning_radius)
+    return geo.distance_one(x0, y0, t0, x1, y1, t1, r, _LO, _HI)
+
+
+def distances(starts, goals, turning_radius: float = 1.0) -> np.ndarray:
+    """Shortest lengths (metres) for ``(3,)`` or ``(N, 3)`` arrays of poses, broadcast."""
+    a = as_pose_array(starts, "starts")
+    b = as_pose_array(goals, "goals")
+    r = as_radius(turning_radius)
+    if a.shape[0] != b.shape[0] and 1 not in (a.shape[0], b.shape[0]):
+        raise ValueError(
+            f"starts and goals must broadcast: {a.shape[0]} and {b.shape[0]} rows"
+        )
+    return geo.distance_many(a, b, r, _LO, _HI)
