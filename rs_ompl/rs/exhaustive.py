@@ -11,7 +11,7 @@ the other words by the three classic symmetries, applied to the goal before solv
 
 9 bases x {id, timeflip, reflect, both} = 36 words, plus backwards of the three asymmetric
 bases (C|CC, CCSC with L and with R) x 4 = 12: 48 words. Every candidate is integrated and
-dropped unless it reaches the goal (1e-7), so the reference never returns a path that is
+dropped unless it reaches the goal (to 1e-10 relative), so the reference never returns a path that is
 shorter because it is wrong.
 """
 
@@ -25,8 +25,12 @@ from .path import STEER_SIGN, Path, Segment, normalize_angle
 
 HALF_PI = 0.5 * math.pi
 TWO_PI = 2.0 * math.pi
-_TOL = 1e-10
-END_TOL = 1e-7
+_TOL = 1e-12
+# A candidate must end within END_TOL * max(|goal position|, |goal heading|) plus rounding
+# (ROUNDING per unit of path length) of the goal, at unit radius: relative, so that a word that
+# misses a tiny goal by a tiny absolute amount is still rejected.
+END_TOL = 1e-10
+ROUNDING = 1e-15
 
 # Base words: (steer, gear, length source); the source is "t", "u", "v" or a constant.
 _BASES = {
@@ -150,13 +154,18 @@ def _end_of(steps, lengths):
     return x, y, h
 
 
+def _reaches(end, x, y, phi, total):
+    """Whether integrated ends ``end = (x, y, h)`` reach the goals (see END_TOL)."""
+    ex, ey, eh = end
+    tol = END_TOL * np.maximum(np.hypot(x, y), np.abs(phi)) + ROUNDING * (1.0 + total)
+    dh = np.abs(np.mod(eh - phi + math.pi, TWO_PI) - math.pi)
+    return (np.hypot(ex - x, ey - y) <= tol) & (dh <= tol)
+
+
 def _ends_ok(name, t, u, v, x, y, phi):
     steps = [(st, g) for st, g, _ in _BASES[name]]
-    ex, ey, eh = _end_of(steps, _segments_of(name, t, u, v))
-    dh = np.abs(np.mod(eh - phi + math.pi, TWO_PI) - math.pi)
-    return (np.hypot(ex - x, ey - y) <= END_TOL * np.maximum(1.0, np.hypot(x, y))) & (
-        dh <= END_TOL
-    )
+    segs = _segments_of(name, t, u, v)
+    return _reaches(_end_of(steps, segs), x, y, phi, np.sum(segs, axis=0))
 
 
 def _build_words():
@@ -207,10 +216,8 @@ def solve_unit(goals: np.ndarray):
             segs = segs[::-1]
         total = np.sum(segs, axis=0)
         ok = np.isfinite(total)
-        sx, sy, sh = _end_of(steps, [np.where(ok, s, 0.0) for s in segs])
-        dh = np.abs(np.mod(sh - p0 + math.pi, TWO_PI) - math.pi)
-        reach = np.hypot(sx - x0, sy - y0) <= END_TOL * np.maximum(1.0, np.hypot(x0, y0))
-        ok &= reach & (dh <= END_TOL)
+        end = _end_of(steps, [np.where(ok, s, 0.0) for s in segs])
+        ok &= _reaches(end, x0, y0, p0, np.where(ok, total, 0.0))
         take = ok & (total < best)
         best = np.where(take, total, best)
         best_word = np.where(take, i, best_word)

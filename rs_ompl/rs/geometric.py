@@ -36,10 +36,12 @@ from .symmetry import reduce_to_q1
 
 TWO_PI = 2.0 * math.pi
 HALF_PI = 0.5 * math.pi
-# Feasibility tolerance at family borders (unit radius): a candidate whose existence condition
-# fails by less than this is clamped onto the border instead of being dropped, so no goal on a
-# border falls into a gap between two families. Clamping moves the end by at most ~1e-10.
-FEAS_TOL = 1e-10
+# Feasibility tolerance at family borders, relative to the border value (unit radius): a
+# candidate whose existence condition (say d^2 >= 4) fails by less than this fraction, a few
+# times the rounding error of d^2, is clamped onto the border instead of being dropped, so no
+# goal on a border falls into a gap between two families. Kept this small so that clamping
+# moves the end by no more than rounding does, even for goals 1e-7 from the start.
+FEAS = 5e-15
 # A wrapped angle this close to 2 pi is a rounding artefact of an angle that is really 0.
 ANGLE_TOL = 1e-12
 # Tolerance on the Table III theta intervals (radians).
@@ -105,7 +107,7 @@ def _t1_lsr(lx, ly, rx, ry, phi):
     """L+a S+s R+b: inner tangent from the start's left circle to the goal's right circle."""
     dx, dy = rx, ry - 1.0
     d2 = dx * dx + dy * dy
-    if d2 < 4.0 - FEAS_TOL:
+    if d2 < 4.0 * (1.0 - FEAS):
         return INF, 0.0, 0.0, 0.0, 0.0, 0.0
     s = math.sqrt(max(d2 - 4.0, 0.0))
     a = _wrap(math.atan2(dy, dx) + math.atan2(2.0, s))
@@ -129,7 +131,7 @@ def _t3_lsrl(lx, ly, rx, ry, phi):
     """L+a S+s R+pi/2 L-b: the goal's left centre is at R(a) (s + 2, -2) from the start's."""
     dx, dy = lx, ly - 1.0
     d2 = dx * dx + dy * dy
-    if d2 < 8.0 - FEAS_TOL:
+    if d2 < 8.0 * (1.0 - FEAS):
         return INF, 0.0, 0.0, 0.0, 0.0, 0.0
     s = max(math.sqrt(max(d2 - 4.0, 0.0)) - 2.0, 0.0)
     a = _wrap(math.atan2(dy, dx) + math.atan2(2.0, s + 2.0))
@@ -142,7 +144,7 @@ def _t4_rsrl(lx, ly, rx, ry, phi):
     """R+a S+s R+pi/2 L-b: the goal's left centre is s + 2 from the start's right centre."""
     dx, dy = lx, ly + 1.0
     d = math.sqrt(dx * dx + dy * dy)
-    if d < 2.0 - FEAS_TOL:
+    if d < 2.0 * (1.0 - FEAS):
         return INF, 0.0, 0.0, 0.0, 0.0, 0.0
     s = max(d - 2.0, 0.0)
     h = math.atan2(dy, dx)
@@ -156,7 +158,7 @@ def _t5_rlsrl(lx, ly, rx, ry, phi):
     """R-a L+pi/2 S+s R+pi/2 L-b: goal left centre at R(a + pi/2) (s + 4, -2) from start right."""
     dx, dy = lx, ly + 1.0
     d2 = dx * dx + dy * dy
-    if d2 < 20.0 - FEAS_TOL:
+    if d2 < 20.0 * (1.0 - FEAS):
         return INF, 0.0, 0.0, 0.0, 0.0, 0.0
     s = max(math.sqrt(max(d2 - 4.0, 0.0)) - 4.0, 0.0)
     a = _wrap(math.atan2(dy, dx) + math.atan2(2.0, s + 4.0) - HALF_PI)
@@ -172,7 +174,7 @@ def _t6_lrl(lx, ly, rx, ry, phi):
     """L+a R+b L-c, equation (13): an isosceles triangle of centres with sides 2, 2, d."""
     dx, dy = lx, ly - 1.0
     d = math.sqrt(dx * dx + dy * dy)
-    if d > 4.0 + FEAS_TOL:
+    if d > 4.0 * (1.0 + FEAS):
         return INF, 0.0, 0.0, 0.0, 0.0, 0.0
     beta = 2.0 * math.asin(min(0.25 * d, 1.0))
     a = _wrap(math.atan2(dy, dx) + 0.5 * beta)
@@ -191,12 +193,12 @@ def _t7_lrlr(lx, ly, rx, ry, phi):
     h = math.atan2(dy, dx) if d > 0.0 else 0.0
     best = INF
     ra = rb = rc = 0.0
-    if d <= 2.0 + FEAS_TOL:  # 1 - 2 cos b = -d/2
+    if d <= 2.0 * (1.0 + FEAS):  # 1 - 2 cos b = -d/2
         b = math.acos(min(0.5 + 0.25 * d, 1.0))
         a = _wrap(h + HALF_PI + b)
         c = _wrap(phi - a + 2.0 * b)
         best, ra, rb, rc = a + 2.0 * b + c, a, b, c
-    if d <= 6.0 + FEAS_TOL:  # 1 - 2 cos b = +d/2
+    if d <= 6.0 * (1.0 + FEAS):  # 1 - 2 cos b = +d/2
         b = math.acos(max(0.5 - 0.25 * d, -1.0))
         a = _wrap(h - HALF_PI + b)
         c = _wrap(phi - a + 2.0 * b)
@@ -210,7 +212,7 @@ def _t8_rlrl(lx, ly, rx, ry, phi):
     """R-a L+b R+b L-c: d^2 = 20 - 16 cos b between the start's right and goal's left centres."""
     dx, dy = lx, ly + 1.0
     d2 = dx * dx + dy * dy
-    if d2 < 4.0 - FEAS_TOL or d2 > 20.0 + FEAS_TOL:
+    if d2 < 4.0 * (1.0 - FEAS) or d2 > 20.0 * (1.0 + FEAS):
         return INF, 0.0, 0.0, 0.0, 0.0, 0.0
     cb = min(max((20.0 - d2) / 16.0, 0.0), 1.0)
     b = math.acos(cb)
@@ -227,7 +229,7 @@ def _t9_rlr(lx, ly, rx, ry, phi):
     """R+a L-b R+c, equation (14): the heading turns clockwise all the way."""
     dx, dy = rx, ry + 1.0
     d = math.sqrt(dx * dx + dy * dy)
-    if d > 4.0 + FEAS_TOL:
+    if d > 4.0 * (1.0 + FEAS):
         return INF, 0.0, 0.0, 0.0, 0.0, 0.0
     b = 2.0 * math.asin(min(0.25 * d, 1.0))
     h = math.atan2(dy, dx) if d > 0.0 else 0.0
@@ -258,7 +260,7 @@ def _candidate(k, lx, ly, rx, ry, phi):
 
 
 @njit(cache=True)
-def solve_q1(x, y, phi, lo, hi):
+def solve_q1(x, y, phi):
     """Step 2: the shortest Table III type valid for ``phi`` that reaches ``(x, y, phi)`` in Q1-.
 
     Returns ``(type, length, l0..l4, evaluated)``; lengths at unit radius.
@@ -271,7 +273,7 @@ def solve_q1(x, y, phi, lo, hi):
     best = (INF, 0.0, 0.0, 0.0, 0.0, 0.0)
     evaluated = 0
     for k in range(1, 10):
-        if phi < lo[k] - THETA_TOL or phi > hi[k] + THETA_TOL:
+        if phi < _LO[k] - THETA_TOL or phi > _HI[k] + THETA_TOL:
             continue
         evaluated += 1
         cand = _candidate(k, lx, ly, rx, ry, phi)
@@ -296,25 +298,44 @@ def _relative(x0, y0, t0, x1, y1, t1, radius):
     return x, y, phi
 
 
-@njit(cache=True)
-def solve(x0, y0, t0, x1, y1, t1, radius, lo, hi):
-    """Full solve of one pair: ``(type, code, length, l0..l4, evaluated, phi_q1)``, unit radius."""
+@njit(cache=True, inline="always")
+def _valid(x0, y0, t0, x1, y1, t1, radius):
+    """All inputs finite and the radius positive (the Python layer explains a failure)."""
+    return (
+        math.isfinite(x0 + y0 + t0 + x1 + y1 + t1) and math.isfinite(radius) and radius > 0.0
+    )
+
+
+_SCALAR_SIG = "(float64, float64, float64, float64, float64, float64, float64)"
+
+
+@njit("Tuple((int64, int64, float64, float64, float64, float64, float64, float64, int64,"
+      " float64))" + _SCALAR_SIG, cache=True)
+def solve(x0, y0, t0, x1, y1, t1, radius):
+    """Full solve of one pair: ``(type, code, length, l0..l4, evaluated, phi_q1)``, unit radius.
+
+    ``type`` is 0 when an input is not finite or the radius not positive.
+    """
+    if not _valid(x0, y0, t0, x1, y1, t1, radius):
+        return 0, 0, math.nan, 0.0, 0.0, 0.0, 0.0, 0.0, 0, math.nan
     x, y, phi = _relative(x0, y0, t0, x1, y1, t1, radius)
     qx, qy, qphi, code = reduce_to_q1(x, y, phi)
-    k, length, l0, l1, l2, l3, l4, n = solve_q1(qx, qy, qphi, lo, hi)
+    k, length, l0, l1, l2, l3, l4, n = solve_q1(qx, qy, qphi)
     return k, code, length, l0, l1, l2, l3, l4, n, qphi
 
 
-@njit(cache=True)
-def distance_one(x0, y0, t0, x1, y1, t1, radius, lo, hi):
-    """The optimal length in metres of one pair."""
+@njit("float64" + _SCALAR_SIG, cache=True)
+def distance_one(x0, y0, t0, x1, y1, t1, radius):
+    """The optimal length in metres of one pair; NaN when an input is invalid."""
+    if not _valid(x0, y0, t0, x1, y1, t1, radius):
+        return math.nan
     x, y, phi = _relative(x0, y0, t0, x1, y1, t1, radius)
     qx, qy, qphi, _ = reduce_to_q1(x, y, phi)
-    return solve_q1(qx, qy, qphi, lo, hi)[1] * radius
+    return solve_q1(qx, qy, qphi)[1] * radius
 
 
 @njit(cache=True, parallel=True)
-def distance_many(starts, goals, radius, lo, hi):
+def distance_many(starts, goals, radius):
     """Optimal lengths in metres of broadcast ``(N, 3)`` start and goal arrays (rows 1 or N)."""
     n = max(starts.shape[0], goals.shape[0])
     si = 1 if starts.shape[0] > 1 else 0
@@ -323,10 +344,5 @@ def distance_many(starts, goals, radius, lo, hi):
     for i in prange(n):
         a = starts[i * si]
         b = goals[i * gi]
-        out[i] = distance_one(a[0], a[1], a[2], b[0], b[1], b[2], radius, lo, hi)
+        out[i] = distance_one(a[0], a[1], a[2], b[0], b[1], b[2], radius)
     return out
-
-
-def interval_arrays():
-    """The Table III interval arrays the kernels take (lower and upper bounds per type)."""
-    return _LO, _HI

@@ -16,7 +16,6 @@ from .path import Path, Segment, normalize_angle
 from .symmetry import apply_transform, transform_name
 from .validate import as_pose, as_pose_array, as_radius
 
-_LO, _HI = geo.interval_arrays()
 
 
 @dataclass(frozen=True, slots=True)
@@ -44,7 +43,7 @@ def _solve(start, goal, turning_radius):
     x0, y0, t0 = as_pose(start, "start")
     x1, y1, t1 = as_pose(goal, "goal")
     r = as_radius(turning_radius)
-    k, code, _, l0, l1, l2, l3, l4, n, qphi = geo.solve(x0, y0, t0, x1, y1, t1, r, _LO, _HI)
+    k, code, _, l0, l1, l2, l3, l4, n, qphi = geo.solve(x0, y0, t0, x1, y1, t1, r)
     lengths = (l0, l1, l2, l3, l4)
     q1 = [Segment(st, g, lengths[j] * r) for j, (st, g) in enumerate(geo.PATTERNS[k])]
     segments = tuple(apply_transform(q1, code))
@@ -83,10 +82,19 @@ def solve_stats(start, goal, turning_radius: float = 1.0) -> SolveStats:
 
 def distance(start, goal, turning_radius: float = 1.0) -> float:
     """Length in metres of the shortest Reeds-Shepp path (equals ``shortest_path(...).length``)."""
+    try:  # fast path: the kernel flags non-finite input with NaN, numba rejects non-numbers
+        x0, y0, t0 = start
+        x1, y1, t1 = goal
+        d = geo.distance_one(x0, y0, t0, x1, y1, t1, turning_radius)
+    except (TypeError, ValueError):
+        d = math.nan
+    if d == d and not isinstance(start, (str, bytes)) and not isinstance(goal, (str, bytes)):
+        return d
+    # Slow path: raise the error that names the argument.
     x0, y0, t0 = as_pose(start, "start")
     x1, y1, t1 = as_pose(goal, "goal")
     r = as_radius(turning_radius)
-    return geo.distance_one(x0, y0, t0, x1, y1, t1, r, _LO, _HI)
+    return geo.distance_one(x0, y0, t0, x1, y1, t1, r)
 
 
 def distances(starts, goals, turning_radius: float = 1.0) -> np.ndarray:
@@ -98,4 +106,4 @@ def distances(starts, goals, turning_radius: float = 1.0) -> np.ndarray:
         raise ValueError(
             f"starts and goals must broadcast: {a.shape[0]} and {b.shape[0]} rows"
         )
-    return geo.distance_many(a, b, r, _LO, _HI)
+    return geo.distance_many(a, b, r)

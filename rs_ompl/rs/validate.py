@@ -16,7 +16,7 @@ def as_pose(value, name: str) -> tuple[float, float, float]:
         raise ValueError(f"{name} must have 3 elements (x, y, yaw), got {len(value)}")
     out = []
     for label, v in zip(("x", "y", "yaw"), value, strict=True):
-        if isinstance(v, bool) or not isinstance(v, (Real, np.number)):
+        if not isinstance(v, (Real, np.number)):
             raise TypeError(f"{name}.{label} must be a real number, got {v!r}")
         f = float(v)
         if not math.isfinite(f):
@@ -27,7 +27,7 @@ def as_pose(value, name: str) -> tuple[float, float, float]:
 
 def as_radius(value, name: str = "turning_radius") -> float:
     """A finite, positive turning radius in metres."""
-    if isinstance(value, bool) or not isinstance(value, (Real, np.number)):
+    if not isinstance(value, (Real, np.number)):
         raise TypeError(f"{name} must be a real number, got {value!r}")
     r = float(value)
     if not (math.isfinite(r) and r > 0.0):

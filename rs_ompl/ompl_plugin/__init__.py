@@ -1,0 +1,1 @@
+"""OMPL adapter: the compat shim, the state space, the motion validator."""
