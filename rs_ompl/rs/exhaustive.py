@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from .path import STEER_SIGN, Path, Segment, normalize_angle
+from .path import STEER_SIGN, Path, Segment, normalize_angle, normalize_angles
 
 HALF_PI = 0.5 * math.pi
 TWO_PI = 2.0 * math.pi
@@ -251,7 +251,7 @@ def lengths(starts, goals, turning_radius: float = 1.0) -> np.ndarray:
     a, b = np.broadcast_arrays(a, b)
     c, s = np.cos(a[:, 2]), np.sin(a[:, 2])
     dx, dy = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
-    phi = np.mod(b[:, 2] - a[:, 2] + math.pi, TWO_PI) - math.pi
+    phi = normalize_angles(b[:, 2] - a[:, 2])
     local = np.stack(
         [(c * dx + s * dy) / turning_radius, (-s * dx + c * dy) / turning_radius, phi], axis=1
     )

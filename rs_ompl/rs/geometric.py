@@ -41,7 +41,7 @@ HALF_PI = 0.5 * math.pi
 # times the rounding error of d^2, is clamped onto the border instead of being dropped, so no
 # goal on a border falls into a gap between two families. Kept this small so that clamping
 # moves the end by no more than rounding does, even for goals 1e-7 from the start.
-FEAS = 5e-15
+FEAS = 1e-15
 # A wrapped angle this close to 2 pi is a rounding artefact of an angle that is really 0.
 ANGLE_TOL = 1e-12
 # Tolerance on the Table III theta intervals (radians).
@@ -292,9 +292,11 @@ def _relative(x0, y0, t0, x1, y1, t1, radius):
     dy = y1 - y0
     x = (c * dx + s * dy) / radius
     y = (-s * dx + c * dy) / radius
-    phi = (t1 - t0) % TWO_PI  # in [0, 2 pi); then into (-pi, pi]
-    if phi > math.pi:
-        phi -= TWO_PI
+    phi = t1 - t0
+    if phi > math.pi or phi <= -math.pi:  # wrap only when needed: small angles stay exact
+        phi -= TWO_PI * math.floor((phi + math.pi) / TWO_PI)
+        if phi <= -math.pi:
+            phi += TWO_PI
     return x, y, phi
 
 

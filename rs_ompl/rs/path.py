@@ -31,9 +31,11 @@ def normalize_angle(angle: float) -> float:
 
 
 def normalize_angles(angles: np.ndarray) -> np.ndarray:
-    """Vectorised :func:`normalize_angle`."""
+    """Vectorised :func:`normalize_angle`; angles already in ``(-pi, pi]`` are returned as is."""
+    angles = np.asarray(angles, dtype=float)
     a = np.remainder(angles + math.pi, TWO_PI) - math.pi
-    return np.where(a <= -math.pi, math.pi, a)
+    a = np.where(a <= -math.pi, math.pi, a)
+    return np.where((angles > -math.pi) & (angles <= math.pi), angles, a)
 
 
 @dataclass(frozen=True, slots=True)
