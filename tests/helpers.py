@@ -72,7 +72,8 @@ def border_goals(rng: np.random.Generator, n: int) -> np.ndarray:
         steps = WORDS[rng.integers(len(WORDS))][4]
         pose = (0.0, 0.0, 0.0)
         for steer, gear in steps:
-            length = specials[rng.integers(len(specials))] if rng.random() < 0.6 else rng.uniform(0, 3)
+            special = rng.random() < 0.6
+            length = specials[rng.integers(len(specials))] if special else rng.uniform(0, 3)
             pose = advance(pose, Segment(steer, gear, float(length)), float(length), 1.0)
         rows.append((pose[0], pose[1], math.remainder(pose[2], 2 * math.pi)))
     return np.array(rows)

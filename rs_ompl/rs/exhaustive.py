@@ -11,8 +11,8 @@ the other words by the three classic symmetries, applied to the goal before solv
 
 9 bases x {id, timeflip, reflect, both} = 36 words, plus backwards of the three asymmetric
 bases (C|CC, CCSC with L and with R) x 4 = 12: 48 words. Every candidate is integrated and
-dropped unless it reaches the goal (to 1e-10 relative), so the reference never returns a path that is
-shorter because it is wrong.
+dropped unless it reaches the goal (to 1e-10 relative), so the reference never returns a
+path that is shorter because it is wrong.
 """
 
 from __future__ import annotations
@@ -175,10 +175,8 @@ def _build_words():
             for reflect in (False, True):
                 backs = (False, True) if name in _ASYMMETRIC else (False,)
                 for backwards in backs:
-                    steps = [
-                        ({"L": "R", "R": "L", "S": "S"}[st] if reflect else st, -g if timeflip else g)
-                        for st, g, _ in base
-                    ]
+                    swap = {"L": "R", "R": "L", "S": "S"} if reflect else {}
+                    steps = [(swap.get(st, st), -g if timeflip else g) for st, g, _ in base]
                     if backwards:
                         steps = steps[::-1]
                     words.append((name, timeflip, reflect, backwards, tuple(steps)))

@@ -17,7 +17,6 @@ from .symmetry import apply_transform, transform_name
 from .validate import as_pose, as_pose_array, as_radius
 
 
-
 @dataclass(frozen=True, slots=True)
 class SolveStats:
     """How one query was solved (Section IV).

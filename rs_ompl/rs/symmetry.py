@@ -13,7 +13,7 @@ Three operations on words change the end pose but keep the length (derived in
 ``docs/solver.md``; in our steering notation):
 
 * ``lr(w)``: swap L and R.                 End pose ``(x, -y, -theta)``.
-* ``-(w)``: swap + and -, and L and R.     End pose ``(-x, -y, theta)``, i.e. ``(u, w) -> (-u, -w)``.
+* ``-(w)``: swap + and -, and L and R.     End pose ``(-x, -y, theta)``: ``(u, w) -> (-u, -w)``.
   (The paper's ``-(w)`` only swaps the signs; its letters name the angular velocity, which a
   gear change with the same steering would flip, hence the extra L/R swap in our notation.)
 * ``reverse(w)``: segments in reverse order. End pose ``(x cos theta + y sin theta,

@@ -1,0 +1,145 @@
+"""Solver speed, side by side on the same random pairs, in one run.
+
+    python benchmarks/solver_speed.py [--calls 20000] [--batch 100000] [--seed 0]
+
+Times per query: ``rs_ompl.distance`` and ``rs_ompl.shortest_path`` called from Python,
+``rs_ompl.distances`` per pair on a batch, the exhaustive 48-word reference (numpy batch), OMPL's
+``ReedsSheppStateSpace.distance`` on prebuilt states, and rsplan when installed. Reports ratios
+to OMPL, the numba cold start, and the number of Table III candidate types evaluated per query.
+Prints a table and writes JSON.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+import rs_ompl
+from rs_ompl.ompl_plugin.compat import ob
+from rs_ompl.rs import exhaustive
+
+
+def best_of(fn, repeats: int) -> float:
+    """Minimum wall time of ``repeats`` runs of ``fn`` (seconds)."""
+    best = math.inf
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
+def cold_start(cache_dir: str | None) -> float:
+    """Seconds for a fresh interpreter to import rs_ompl and answer one ``distances`` call."""
+    env = dict(os.environ)
+    if cache_dir is not None:
+        env["NUMBA_CACHE_DIR"] = cache_dir
+    code = ("import time; t=time.perf_counter(); import rs_ompl; "
+            "rs_ompl.distance((0,0,0),(1,2,3)); rs_ompl.distances([[0,0,0]],[[1,2,3]]); "
+            "print(time.perf_counter()-t)")
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                         check=True)
+    return float(out.stdout.strip())
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--calls", type=int, default=20_000)
+    ap.add_argument("--batch", type=int, default=100_000)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--json", default="benchmarks/results/solver_speed.json")
+    args = ap.parse_args()
+    rng = np.random.default_rng(args.seed)
+    n = args.calls
+
+    def poses(k):
+        return np.column_stack([rng.uniform(-10, 10, (k, 2)), rng.uniform(-math.pi, math.pi, k)])
+
+    starts, goals = poses(n), poses(n)
+    sl = [tuple(r) for r in starts.tolist()]
+    gl = [tuple(r) for r in goals.tolist()]
+    radius = 1.0
+
+    space = ob.ReedsSheppStateSpace(radius)
+    sa, sb, keep = [], [], []  # keep the ob.State owners alive: a() only borrows their memory
+    for s, g in zip(sl, gl, strict=True):
+        a, b = ob.State(space), ob.State(space)
+        a().setX(s[0]), a().setY(s[1]), a().setYaw(s[2])
+        b().setX(g[0]), b().setY(g[1]), b().setYaw(g[2])
+        keep += [a, b]
+        sa.append(a())
+        sb.append(b())
+    dist = space.distance
+    rows = {}
+    rows["ompl ReedsSheppStateSpace.distance (per call)"] = best_of(
+        lambda: [dist(a, b) for a, b in zip(sa, sb, strict=True)], args.repeats) / n
+    d = rs_ompl.distance
+    rows["rs_ompl.distance (per call)"] = best_of(
+        lambda: [d(s, g) for s, g in zip(sl, gl, strict=True)], args.repeats) / n
+    sp = rs_ompl.shortest_path
+    rows["rs_ompl.shortest_path (per call)"] = best_of(
+        lambda: [sp(s, g) for s, g in zip(sl[:5000], gl[:5000], strict=True)],
+        args.repeats) / min(n, 5000)
+    big_s, big_g = poses(args.batch), poses(args.batch)
+    rs_ompl.distances(big_s[:10], big_g[:10])
+    rows[f"rs_ompl.distances (per pair, N={args.batch})"] = best_of(
+        lambda: rs_ompl.distances(big_s, big_g), args.repeats) / args.batch
+    ref_n = min(args.batch, 20_000)
+    rows[f"exhaustive reference, numpy (per pair, N={ref_n})"] = best_of(
+        lambda: exhaustive.lengths(big_s[:ref_n], big_g[:ref_n]), 2) / ref_n
+    try:
+        import rsplan
+
+        k = min(n, 2000)
+        rows["rsplan.path, step 0.1 (per call)"] = best_of(
+            lambda: [rsplan.path(s, g, radius, 0.0, 0.1) for s, g in zip(sl[:k], gl[:k],
+                                                                         strict=True)], 1) / k
+    except ImportError:
+        pass
+
+    ours = np.array([d(s, g) for s, g in zip(sl, gl, strict=True)])
+    theirs = np.array([dist(a, b) for a, b in zip(sa, sb, strict=True)])
+    agree = float(np.max(np.abs(ours - theirs) / np.maximum(1.0, theirs)))
+    counts = np.array([rs_ompl.solve_stats(s, g).candidates for s, g in
+                       zip(sl[:5000], gl[:5000], strict=True)])
+    with tempfile.TemporaryDirectory() as empty:
+        cold_compile = cold_start(empty)
+    cold_cached = cold_start(None)
+
+    base = rows["ompl ReedsSheppStateSpace.distance (per call)"]
+    print(f"{'method':<52} {'us/query':>10} {'x OMPL':>8}")
+    for name, t in rows.items():
+        print(f"{name:<52} {t * 1e6:>10.3f} {t / base:>8.3f}")
+    print(f"candidate types per query: mean {counts.mean():.2f}, max {counts.max()} "
+          f"(exhaustive reference: 48 words)")
+    print(f"max relative difference to OMPL on these pairs: {agree:.2e}")
+    print(f"cold start (fresh interpreter, import + first calls): {cold_cached:.2f} s with the "
+          f"numba cache, {cold_compile:.2f} s compiling from scratch")
+    out = {
+        "machine": {"platform": platform.platform(), "processor": platform.processor(),
+                    "cpus": os.cpu_count(), "python": platform.python_version()},
+        "pairs": n, "batch": args.batch, "seed": args.seed,
+        "seconds_per_query": rows,
+        "ratio_to_ompl": {k: v / base for k, v in rows.items()},
+        "candidates_mean": float(counts.mean()), "candidates_max": int(counts.max()),
+        "max_rel_diff_to_ompl": agree,
+        "cold_start_cached_s": cold_cached, "cold_start_compile_s": cold_compile,
+    }
+    os.makedirs(os.path.dirname(args.json) or ".", exist_ok=True)
+    with open(args.json, "w") as fh:
+        json.dump(out, fh, indent=2)
+    print(f"wrote {args.json}")
+
+
+if __name__ == "__main__":
+    main()
