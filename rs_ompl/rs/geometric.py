@@ -87,6 +87,9 @@ INTERVALS = (
     (-math.pi / 3.0, 0.0),
     (-math.pi, 0.0),
 )
+# Evaluation order: the most frequent optimal families first, so that the length bound that
+# prunes the straight-line families (their S piece alone is a lower bound) bites early.
+_ORDER = (9, 6, 2, 1, 3, 4, 8, 7, 5)
 _LO = np.array([lo for lo, _ in INTERVALS])
 _HI = np.array([hi for _, hi in INTERVALS])
 INF = math.inf
@@ -103,23 +106,27 @@ def _wrap(a: float) -> float:
 
 
 @njit(cache=True, inline="always")
-def _t1_lsr(lx, ly, rx, ry, phi):
+def _t1_lsr(lx, ly, rx, ry, phi, bound):
     """L+a S+s R+b: inner tangent from the start's left circle to the goal's right circle."""
     dx, dy = rx, ry - 1.0
     d2 = dx * dx + dy * dy
     if d2 < 4.0 * (1.0 - FEAS):
         return INF, 0.0, 0.0, 0.0, 0.0, 0.0
     s = math.sqrt(max(d2 - 4.0, 0.0))
+    if s >= bound:  # the arcs only add: no shorter than the best so far
+        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
     a = _wrap(math.atan2(dy, dx) + math.atan2(2.0, s))
     b = _wrap(a - phi)
     return a + s + b, a, s, b, 0.0, 0.0
 
 
 @njit(cache=True, inline="always")
-def _t2_rsr(lx, ly, rx, ry, phi):
+def _t2_rsr(lx, ly, rx, ry, phi, bound):
     """R+a S+s R+b: outer tangent between the two right circles."""
     dx, dy = rx, ry + 1.0
     s = math.sqrt(dx * dx + dy * dy)
+    if s >= bound:
+        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
     h = math.atan2(dy, dx) if s > 0.0 else 0.0
     a = _wrap(-h)
     b = _wrap(h - phi)
@@ -127,26 +134,30 @@ def _t2_rsr(lx, ly, rx, ry, phi):
 
 
 @njit(cache=True, inline="always")
-def _t3_lsrl(lx, ly, rx, ry, phi):
+def _t3_lsrl(lx, ly, rx, ry, phi, bound):
     """L+a S+s R+pi/2 L-b: the goal's left centre is at R(a) (s + 2, -2) from the start's."""
     dx, dy = lx, ly - 1.0
     d2 = dx * dx + dy * dy
     if d2 < 8.0 * (1.0 - FEAS):
         return INF, 0.0, 0.0, 0.0, 0.0, 0.0
     s = max(math.sqrt(max(d2 - 4.0, 0.0)) - 2.0, 0.0)
+    if s + HALF_PI >= bound:
+        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
     a = _wrap(math.atan2(dy, dx) + math.atan2(2.0, s + 2.0))
     b = _wrap(a - HALF_PI - phi)
     return a + s + HALF_PI + b, a, s, HALF_PI, b, 0.0
 
 
 @njit(cache=True, inline="always")
-def _t4_rsrl(lx, ly, rx, ry, phi):
+def _t4_rsrl(lx, ly, rx, ry, phi, bound):
     """R+a S+s R+pi/2 L-b: the goal's left centre is s + 2 from the start's right centre."""
     dx, dy = lx, ly + 1.0
     d = math.sqrt(dx * dx + dy * dy)
     if d < 2.0 * (1.0 - FEAS):
         return INF, 0.0, 0.0, 0.0, 0.0, 0.0
     s = max(d - 2.0, 0.0)
+    if s + HALF_PI >= bound:
+        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
     h = math.atan2(dy, dx)
     a = _wrap(-h)
     b = _wrap(h - HALF_PI - phi)
@@ -154,13 +165,15 @@ def _t4_rsrl(lx, ly, rx, ry, phi):
 
 
 @njit(cache=True, inline="always")
-def _t5_rlsrl(lx, ly, rx, ry, phi):
+def _t5_rlsrl(lx, ly, rx, ry, phi, bound):
     """R-a L+pi/2 S+s R+pi/2 L-b: goal left centre at R(a + pi/2) (s + 4, -2) from start right."""
     dx, dy = lx, ly + 1.0
     d2 = dx * dx + dy * dy
     if d2 < 20.0 * (1.0 - FEAS):
         return INF, 0.0, 0.0, 0.0, 0.0, 0.0
     s = max(math.sqrt(max(d2 - 4.0, 0.0)) - 4.0, 0.0)
+    if s + math.pi >= bound:
+        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
     a = _wrap(math.atan2(dy, dx) + math.atan2(2.0, s + 4.0) - HALF_PI)
     b = _wrap(a - phi)
     return a + HALF_PI + s + HALF_PI + b, a, HALF_PI, s, HALF_PI, b
@@ -170,7 +183,7 @@ def _t5_rlsrl(lx, ly, rx, ry, phi):
 
 
 @njit(cache=True, inline="always")
-def _t6_lrl(lx, ly, rx, ry, phi):
+def _t6_lrl(lx, ly, rx, ry, phi, bound):
     """L+a R+b L-c, equation (13): an isosceles triangle of centres with sides 2, 2, d."""
     dx, dy = lx, ly - 1.0
     d = math.sqrt(dx * dx + dy * dy)
@@ -183,7 +196,7 @@ def _t6_lrl(lx, ly, rx, ry, phi):
 
 
 @njit(cache=True, inline="always")
-def _t7_lrlr(lx, ly, rx, ry, phi):
+def _t7_lrlr(lx, ly, rx, ry, phi, bound):
     """L+a R+b L-b R-c: the goal's right centre is at 2 (1 - 2 cos b) along a - b + pi/2.
 
     Both roots of ``d = 2 |1 - 2 cos b|`` are tried (b <= pi/3 and b >= pi/3).
@@ -208,7 +221,7 @@ def _t7_lrlr(lx, ly, rx, ry, phi):
 
 
 @njit(cache=True, inline="always")
-def _t8_rlrl(lx, ly, rx, ry, phi):
+def _t8_rlrl(lx, ly, rx, ry, phi, bound):
     """R-a L+b R+b L-c: d^2 = 20 - 16 cos b between the start's right and goal's left centres."""
     dx, dy = lx, ly + 1.0
     d2 = dx * dx + dy * dy
@@ -225,7 +238,7 @@ def _t8_rlrl(lx, ly, rx, ry, phi):
 
 
 @njit(cache=True, inline="always")
-def _t9_rlr(lx, ly, rx, ry, phi):
+def _t9_rlr(lx, ly, rx, ry, phi, bound):
     """R+a L-b R+c, equation (14): the heading turns clockwise all the way."""
     dx, dy = rx, ry + 1.0
     d = math.sqrt(dx * dx + dy * dy)
@@ -238,25 +251,25 @@ def _t9_rlr(lx, ly, rx, ry, phi):
     return a + b + c, a, b, c, 0.0, 0.0
 
 
-@njit(cache=True)
-def _candidate(k, lx, ly, rx, ry, phi):
+@njit(cache=True, inline="always")
+def _candidate(k, lx, ly, rx, ry, phi, bound):
     if k == 1:
-        return _t1_lsr(lx, ly, rx, ry, phi)
+        return _t1_lsr(lx, ly, rx, ry, phi, bound)
     if k == 2:
-        return _t2_rsr(lx, ly, rx, ry, phi)
+        return _t2_rsr(lx, ly, rx, ry, phi, bound)
     if k == 3:
-        return _t3_lsrl(lx, ly, rx, ry, phi)
+        return _t3_lsrl(lx, ly, rx, ry, phi, bound)
     if k == 4:
-        return _t4_rsrl(lx, ly, rx, ry, phi)
+        return _t4_rsrl(lx, ly, rx, ry, phi, bound)
     if k == 5:
-        return _t5_rlsrl(lx, ly, rx, ry, phi)
+        return _t5_rlsrl(lx, ly, rx, ry, phi, bound)
     if k == 6:
-        return _t6_lrl(lx, ly, rx, ry, phi)
+        return _t6_lrl(lx, ly, rx, ry, phi, bound)
     if k == 7:
-        return _t7_lrlr(lx, ly, rx, ry, phi)
+        return _t7_lrlr(lx, ly, rx, ry, phi, bound)
     if k == 8:
-        return _t8_rlrl(lx, ly, rx, ry, phi)
-    return _t9_rlr(lx, ly, rx, ry, phi)
+        return _t8_rlrl(lx, ly, rx, ry, phi, bound)
+    return _t9_rlr(lx, ly, rx, ry, phi, bound)
 
 
 @njit(cache=True)
@@ -272,11 +285,11 @@ def solve_q1(x, y, phi):
     best_k = 0
     best = (INF, 0.0, 0.0, 0.0, 0.0, 0.0)
     evaluated = 0
-    for k in range(1, 10):
+    for k in _ORDER:
         if phi < _LO[k] - THETA_TOL or phi > _HI[k] + THETA_TOL:
             continue
         evaluated += 1
-        cand = _candidate(k, lx, ly, rx, ry, phi)
+        cand = _candidate(k, lx, ly, rx, ry, phi, best[0])
         if cand[0] < best[0]:
             best = cand
             best_k = k

@@ -87,7 +87,7 @@ def distance(start, goal, turning_radius: float = 1.0) -> float:
         d = geo.distance_one(x0, y0, t0, x1, y1, t1, turning_radius)
     except (TypeError, ValueError):
         d = math.nan
-    if d == d and not isinstance(start, (str, bytes)) and not isinstance(goal, (str, bytes)):
+    if d == d and type(start) is not bytes and type(goal) is not bytes:  # noqa: E721
         return d
     # Slow path: raise the error that names the argument.
     x0, y0, t0 = as_pose(start, "start")
