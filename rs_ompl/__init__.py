@@ -13,7 +13,23 @@ from .rs import (
 
 __version__ = "0.1.0"
 
+_LAZY = {  # the OMPL adapter loads ompl only when first asked for
+    "GeometricReedsSheppStateSpace": "rs_ompl.ompl_plugin.state_space",
+    "ReedsSheppMotionValidator": "rs_ompl.ompl_plugin.motion_validator",
+}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'rs_ompl' has no attribute {name!r}")
+
+
 __all__ = [
+    "GeometricReedsSheppStateSpace",
+    "ReedsSheppMotionValidator",
     "Path",
     "Segment",
     "SolveStats",
