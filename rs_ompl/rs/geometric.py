@@ -97,84 +97,86 @@ INF = math.inf
 
 @njit(cache=True, inline="always")
 def _wrap(a: float) -> float:
-    """An arc angle in ``[0, 2 pi)``; rounding noise just below 2 pi becomes 0."""
-    r = a % TWO_PI
-    return 0.0 if r > TWO_PI - ANGLE_TOL else r
+    """An arc angle in ``[0, 2 pi)``; rounding noise just below 2 pi becomes 0.
 
+    The arguments here are sums of a few angles (|a| < 5 pi), so shifting by 2 pi is exact
+    enough and much cheaper than a floating-point remainder.
+    """
+    while a < 0.0:
+        a += TWO_PI
+    while a >= TWO_PI:
+        a -= TWO_PI
+    return 0.0 if a > TWO_PI - ANGLE_TOL else a
+
+
+# Each candidate gets the vector D = (dx, dy) between the two circle centres it joins, d^2 = |D|^2
+# and h = atan2(D) (shared by the types that join the same pair of circles), the goal heading
+# phi and the best length so far (a candidate that cannot beat it returns early).
+_NONE = (INF, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 # --- Case beta = pi/2: types 1-5 (S piece; the switching vector stops on the phi axis) ------
 
 
 @njit(cache=True, inline="always")
-def _t1_lsr(lx, ly, rx, ry, phi, bound):
-    """L+a S+s R+b: inner tangent from the start's left circle to the goal's right circle."""
-    dx, dy = rx, ry - 1.0
-    d2 = dx * dx + dy * dy
+def _t1_lsr(d2, h, phi, bound):
+    """L+a S+s R+b: inner tangent, start left circle -> goal right circle: D = R(a) (s, -2)."""
     if d2 < 4.0 * (1.0 - FEAS):
-        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
+        return _NONE
     s = math.sqrt(max(d2 - 4.0, 0.0))
     if s >= bound:  # the arcs only add: no shorter than the best so far
-        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
-    a = _wrap(math.atan2(dy, dx) + math.atan2(2.0, s))
+        return _NONE
+    a = _wrap(h + math.atan2(2.0, s))
     b = _wrap(a - phi)
     return a + s + b, a, s, b, 0.0, 0.0
 
 
 @njit(cache=True, inline="always")
-def _t2_rsr(lx, ly, rx, ry, phi, bound):
-    """R+a S+s R+b: outer tangent between the two right circles."""
-    dx, dy = rx, ry + 1.0
-    s = math.sqrt(dx * dx + dy * dy)
+def _t2_rsr(d2, h, phi, bound):
+    """R+a S+s R+b: outer tangent, start right circle -> goal right circle: s = d."""
+    s = math.sqrt(d2)
     if s >= bound:
-        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
-    h = math.atan2(dy, dx) if s > 0.0 else 0.0
+        return _NONE
     a = _wrap(-h)
     b = _wrap(h - phi)
     return a + s + b, a, s, b, 0.0, 0.0
 
 
 @njit(cache=True, inline="always")
-def _t3_lsrl(lx, ly, rx, ry, phi, bound):
-    """L+a S+s R+pi/2 L-b: the goal's left centre is at R(a) (s + 2, -2) from the start's."""
-    dx, dy = lx, ly - 1.0
-    d2 = dx * dx + dy * dy
+def _t3_lsrl(d2, h, phi, bound):
+    """L+a S+s R+pi/2 L-b: start left -> goal left circle, D = R(a) (s + 2, -2)."""
     if d2 < 8.0 * (1.0 - FEAS):
-        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
+        return _NONE
     s = max(math.sqrt(max(d2 - 4.0, 0.0)) - 2.0, 0.0)
     if s + HALF_PI >= bound:
-        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
-    a = _wrap(math.atan2(dy, dx) + math.atan2(2.0, s + 2.0))
+        return _NONE
+    a = _wrap(h + math.atan2(2.0, s + 2.0))
     b = _wrap(a - HALF_PI - phi)
     return a + s + HALF_PI + b, a, s, HALF_PI, b, 0.0
 
 
 @njit(cache=True, inline="always")
-def _t4_rsrl(lx, ly, rx, ry, phi, bound):
-    """R+a S+s R+pi/2 L-b: the goal's left centre is s + 2 from the start's right centre."""
-    dx, dy = lx, ly + 1.0
-    d = math.sqrt(dx * dx + dy * dy)
+def _t4_rsrl(d2, h, phi, bound):
+    """R+a S+s R+pi/2 L-b: start right -> goal left circle, D = (s + 2) (cos h, sin h)."""
+    d = math.sqrt(d2)
     if d < 2.0 * (1.0 - FEAS):
-        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
+        return _NONE
     s = max(d - 2.0, 0.0)
     if s + HALF_PI >= bound:
-        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
-    h = math.atan2(dy, dx)
+        return _NONE
     a = _wrap(-h)
     b = _wrap(h - HALF_PI - phi)
     return a + s + HALF_PI + b, a, s, HALF_PI, b, 0.0
 
 
 @njit(cache=True, inline="always")
-def _t5_rlsrl(lx, ly, rx, ry, phi, bound):
-    """R-a L+pi/2 S+s R+pi/2 L-b: goal left centre at R(a + pi/2) (s + 4, -2) from start right."""
-    dx, dy = lx, ly + 1.0
-    d2 = dx * dx + dy * dy
+def _t5_rlsrl(d2, h, phi, bound):
+    """R-a L+pi/2 S+s R+pi/2 L-b: start right -> goal left, D = R(a + pi/2) (s + 4, -2)."""
     if d2 < 20.0 * (1.0 - FEAS):
-        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
+        return _NONE
     s = max(math.sqrt(max(d2 - 4.0, 0.0)) - 4.0, 0.0)
     if s + math.pi >= bound:
-        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
-    a = _wrap(math.atan2(dy, dx) + math.atan2(2.0, s + 4.0) - HALF_PI)
+        return _NONE
+    a = _wrap(h + math.atan2(2.0, s + 4.0) - HALF_PI)
     b = _wrap(a - phi)
     return a + HALF_PI + s + HALF_PI + b, a, HALF_PI, s, HALF_PI, b
 
@@ -183,27 +185,26 @@ def _t5_rlsrl(lx, ly, rx, ry, phi, bound):
 
 
 @njit(cache=True, inline="always")
-def _t6_lrl(lx, ly, rx, ry, phi, bound):
-    """L+a R+b L-c, equation (13): an isosceles triangle of centres with sides 2, 2, d."""
-    dx, dy = lx, ly - 1.0
-    d = math.sqrt(dx * dx + dy * dy)
+def _t6_lrl(d2, h, phi, bound):
+    """L+a R+b L-c, equation (13): start left -> goal left, isosceles triangle 2, 2, d."""
+    d = math.sqrt(d2)
     if d > 4.0 * (1.0 + FEAS):
-        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
+        return _NONE
     beta = 2.0 * math.asin(min(0.25 * d, 1.0))
-    a = _wrap(math.atan2(dy, dx) + 0.5 * beta)
+    if beta >= bound:
+        return _NONE
+    a = _wrap(h + 0.5 * beta)
     c = _wrap(a - beta - phi)
     return a + beta + c, a, beta, c, 0.0, 0.0
 
 
 @njit(cache=True, inline="always")
-def _t7_lrlr(lx, ly, rx, ry, phi, bound):
-    """L+a R+b L-b R-c: the goal's right centre is at 2 (1 - 2 cos b) along a - b + pi/2.
+def _t7_lrlr(d2, h, phi, bound):
+    """L+a R+b L-b R-c: start left -> goal right, D = 2 (1 - 2 cos b) along a - b + pi/2.
 
     Both roots of ``d = 2 |1 - 2 cos b|`` are tried (b <= pi/3 and b >= pi/3).
     """
-    dx, dy = rx, ry - 1.0
-    d = math.sqrt(dx * dx + dy * dy)
-    h = math.atan2(dy, dx) if d > 0.0 else 0.0
+    d = math.sqrt(d2)
     best = INF
     ra = rb = rc = 0.0
     if d <= 2.0 * (1.0 + FEAS):  # 1 - 2 cos b = -d/2
@@ -221,15 +222,15 @@ def _t7_lrlr(lx, ly, rx, ry, phi, bound):
 
 
 @njit(cache=True, inline="always")
-def _t8_rlrl(lx, ly, rx, ry, phi, bound):
-    """R-a L+b R+b L-c: d^2 = 20 - 16 cos b between the start's right and goal's left centres."""
-    dx, dy = lx, ly + 1.0
-    d2 = dx * dx + dy * dy
+def _t8_rlrl(d2, h, phi, bound):
+    """R-a L+b R+b L-c: start right -> goal left, d^2 = 20 - 16 cos b."""
     if d2 < 4.0 * (1.0 - FEAS) or d2 > 20.0 * (1.0 + FEAS):
-        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
+        return _NONE
     cb = min(max((20.0 - d2) / 16.0, 0.0), 1.0)
     b = math.acos(cb)
-    a = _wrap(math.atan2(dy, dx) - HALF_PI + math.atan2(math.sin(b), 2.0 - cb))
+    if 2.0 * b >= bound:
+        return _NONE
+    a = _wrap(h - HALF_PI + math.atan2(math.sin(b), 2.0 - cb))
     c = _wrap(a - phi)
     return a + 2.0 * b + c, a, b, b, c, 0.0
 
@@ -238,50 +239,62 @@ def _t8_rlrl(lx, ly, rx, ry, phi, bound):
 
 
 @njit(cache=True, inline="always")
-def _t9_rlr(lx, ly, rx, ry, phi, bound):
-    """R+a L-b R+c, equation (14): the heading turns clockwise all the way."""
-    dx, dy = rx, ry + 1.0
-    d = math.sqrt(dx * dx + dy * dy)
+def _t9_rlr(d2, h, phi, bound):
+    """R+a L-b R+c, equation (14): start right -> goal right; the heading turns clockwise."""
+    d = math.sqrt(d2)
     if d > 4.0 * (1.0 + FEAS):
-        return INF, 0.0, 0.0, 0.0, 0.0, 0.0
+        return _NONE
     b = 2.0 * math.asin(min(0.25 * d, 1.0))
-    h = math.atan2(dy, dx) if d > 0.0 else 0.0
+    if b >= bound:
+        return _NONE
     a = _wrap(math.pi - 0.5 * b - h)
     c = _wrap(-phi - a - b)
     return a + b + c, a, b, c, 0.0, 0.0
 
 
 @njit(cache=True, inline="always")
-def _candidate(k, lx, ly, rx, ry, phi, bound):
+def _candidate(k, v, phi, bound):
+    """Type ``k`` on the centre vectors ``v``: (d2, h) of ll, rl, lr, rr (start, goal circle)."""
     if k == 1:
-        return _t1_lsr(lx, ly, rx, ry, phi, bound)
+        return _t1_lsr(v[4], v[5], phi, bound)
     if k == 2:
-        return _t2_rsr(lx, ly, rx, ry, phi, bound)
+        return _t2_rsr(v[6], v[7], phi, bound)
     if k == 3:
-        return _t3_lsrl(lx, ly, rx, ry, phi, bound)
+        return _t3_lsrl(v[0], v[1], phi, bound)
     if k == 4:
-        return _t4_rsrl(lx, ly, rx, ry, phi, bound)
+        return _t4_rsrl(v[2], v[3], phi, bound)
     if k == 5:
-        return _t5_rlsrl(lx, ly, rx, ry, phi, bound)
+        return _t5_rlsrl(v[2], v[3], phi, bound)
     if k == 6:
-        return _t6_lrl(lx, ly, rx, ry, phi, bound)
+        return _t6_lrl(v[0], v[1], phi, bound)
     if k == 7:
-        return _t7_lrlr(lx, ly, rx, ry, phi, bound)
+        return _t7_lrlr(v[4], v[5], phi, bound)
     if k == 8:
-        return _t8_rlrl(lx, ly, rx, ry, phi, bound)
-    return _t9_rlr(lx, ly, rx, ry, phi, bound)
+        return _t8_rlrl(v[2], v[3], phi, bound)
+    return _t9_rlr(v[6], v[7], phi, bound)
+
+
+@njit(cache=True, inline="always")
+def _vec(dx, dy):
+    d2 = dx * dx + dy * dy
+    return d2, (math.atan2(dy, dx) if d2 > 0.0 else 0.0)
 
 
 @njit(cache=True)
-def solve_q1(x, y, phi):
+def solve_q1(x, y, phi, sp, cp):
     """Step 2: the shortest Table III type valid for ``phi`` that reaches ``(x, y, phi)`` in Q1-.
 
-    Returns ``(type, length, l0..l4, evaluated)``; lengths at unit radius.
+    ``sp``, ``cp``: sine and cosine of ``phi``. Returns ``(type, length, l0..l4, evaluated)``;
+    lengths at unit radius.
     """
-    sp = math.sin(phi)
-    cp = math.cos(phi)
     lx, ly = x - sp, y + cp  # the goal's left circle centre
     rx, ry = x + sp, y - cp  # the goal's right circle centre
+    # Start circles: left (0, 1), right (0, -1). First letter: start circle, second: goal's.
+    ll = _vec(lx, ly - 1.0)
+    rl = _vec(lx, ly + 1.0)
+    lr = _vec(rx, ry - 1.0)
+    rr = _vec(rx, ry + 1.0)
+    v = (ll[0], ll[1], rl[0], rl[1], lr[0], lr[1], rr[0], rr[1])
     best_k = 0
     best = (INF, 0.0, 0.0, 0.0, 0.0, 0.0)
     evaluated = 0
@@ -289,7 +302,7 @@ def solve_q1(x, y, phi):
         if phi < _LO[k] - THETA_TOL or phi > _HI[k] + THETA_TOL:
             continue
         evaluated += 1
-        cand = _candidate(k, lx, ly, rx, ry, phi, best[0])
+        cand = _candidate(k, v, phi, best[0])
         if cand[0] < best[0]:
             best = cand
             best_k = k
@@ -303,8 +316,9 @@ def _relative(x0, y0, t0, x1, y1, t1, radius):
     s = math.sin(t0)
     dx = x1 - x0
     dy = y1 - y0
-    x = (c * dx + s * dy) / radius
-    y = (-s * dx + c * dy) / radius
+    inv = 1.0 / radius
+    x = (c * dx + s * dy) * inv
+    y = (-s * dx + c * dy) * inv
     phi = t1 - t0
     if phi > math.pi or phi <= -math.pi:  # wrap only when needed: small angles stay exact
         phi -= TWO_PI * math.floor((phi + math.pi) / TWO_PI)
@@ -334,8 +348,8 @@ def solve(x0, y0, t0, x1, y1, t1, radius):
     if not _valid(x0, y0, t0, x1, y1, t1, radius):
         return 0, 0, math.nan, 0.0, 0.0, 0.0, 0.0, 0.0, 0, math.nan
     x, y, phi = _relative(x0, y0, t0, x1, y1, t1, radius)
-    qx, qy, qphi, code = reduce_to_q1(x, y, phi)
-    k, length, l0, l1, l2, l3, l4, n = solve_q1(qx, qy, qphi)
+    qx, qy, qphi, code, sp, cp = reduce_to_q1(x, y, phi)
+    k, length, l0, l1, l2, l3, l4, n = solve_q1(qx, qy, qphi, sp, cp)
     return k, code, length, l0, l1, l2, l3, l4, n, qphi
 
 
@@ -345,8 +359,8 @@ def distance_one(x0, y0, t0, x1, y1, t1, radius):
     if not _valid(x0, y0, t0, x1, y1, t1, radius):
         return math.nan
     x, y, phi = _relative(x0, y0, t0, x1, y1, t1, radius)
-    qx, qy, qphi, _ = reduce_to_q1(x, y, phi)
-    return solve_q1(qx, qy, qphi)[1] * radius
+    qx, qy, qphi, _, sp, cp = reduce_to_q1(x, y, phi)
+    return solve_q1(qx, qy, qphi, sp, cp)[1] * radius
 
 
 @njit(cache=True, parallel=True)
