@@ -29,7 +29,9 @@ from rs_ompl.rs import exhaustive
 
 
 def best_of(fn, repeats: int) -> float:
-    """Minimum wall time of ``repeats`` runs of ``fn`` (seconds)."""
+    """Minimum wall time of ``repeats`` runs of ``fn`` (seconds); results are discarded as they
+    come (a loop, not a list), so the Python garbage collector's work on kept results does not
+    count."""
     best = math.inf
     for _ in range(repeats):
         t = time.perf_counter()
@@ -81,15 +83,19 @@ def main() -> None:
         sb.append(b())
     dist = space.distance
     rows = {}
+    def loop(fn, xs, ys):
+        def run():
+            for x, y in zip(xs, ys, strict=True):
+                fn(x, y)
+        return run
+
     rows["ompl ReedsSheppStateSpace.distance (per call)"] = best_of(
-        lambda: [dist(a, b) for a, b in zip(sa, sb, strict=True)], args.repeats) / n
+        loop(dist, sa, sb), args.repeats) / n
     d = rs_ompl.distance
-    rows["rs_ompl.distance (per call)"] = best_of(
-        lambda: [d(s, g) for s, g in zip(sl, gl, strict=True)], args.repeats) / n
+    rows["rs_ompl.distance (per call)"] = best_of(loop(d, sl, gl), args.repeats) / n
     sp = rs_ompl.shortest_path
     rows["rs_ompl.shortest_path (per call)"] = best_of(
-        lambda: [sp(s, g) for s, g in zip(sl[:5000], gl[:5000], strict=True)],
-        args.repeats) / min(n, 5000)
+        loop(sp, sl[:5000], gl[:5000]), args.repeats) / min(n, 5000)
     big_s, big_g = poses(args.batch), poses(args.batch)
     rs_ompl.distances(big_s[:10], big_g[:10])
     rows[f"rs_ompl.distances (per pair, N={args.batch})"] = best_of(
@@ -102,8 +108,7 @@ def main() -> None:
 
         k = min(n, 2000)
         rows["rsplan.path, step 0.1 (per call)"] = best_of(
-            lambda: [rsplan.path(s, g, radius, 0.0, 0.1) for s, g in zip(sl[:k], gl[:k],
-                                                                         strict=True)], 1) / k
+            loop(lambda s, g: rsplan.path(s, g, radius, 0.0, 0.1), sl[:k], gl[:k]), 1) / k
     except ImportError:
         pass
 

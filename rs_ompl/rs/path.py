@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -38,12 +39,12 @@ def normalize_angles(angles: np.ndarray) -> np.ndarray:
     return np.where((angles > -math.pi) & (angles <= math.pi), angles, a)
 
 
-@dataclass(frozen=True, slots=True)
-class Segment:
-    """One piece of a Reeds-Shepp path.
+class Segment(NamedTuple):
+    """One piece of a Reeds-Shepp path (an immutable value).
 
     ``steer``: ``"L"``, ``"S"`` or ``"R"`` (steering direction); ``gear``: +1 forward, -1
-    backward; ``length``: arc length in metres (>= 0).
+    backward; ``length``: arc length in metres (>= 0). A named tuple rather than a frozen
+    dataclass because a planner builds millions of them: creation is five times cheaper.
     """
 
     steer: str
@@ -107,10 +108,17 @@ class Path:
     _knots: tuple = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        knots = [tuple(self.start)]
-        for seg in self.segments:
-            knots.append(advance(knots[-1], seg, seg.length, self.turning_radius))
-        object.__setattr__(self, "_knots", tuple(knots))
+        object.__setattr__(self, "_knots", None)
+
+    @property
+    def knots(self) -> tuple[tuple[float, float, float], ...]:
+        """The poses at the segment boundaries, from ``start`` (closed form, not normalised)."""
+        if self._knots is None:
+            knots = [tuple(self.start)]
+            for seg in self.segments:
+                knots.append(advance(knots[-1], seg, seg.length, self.turning_radius))
+            object.__setattr__(self, "_knots", tuple(knots))
+        return self._knots
 
     @property
     def length(self) -> float:
@@ -138,7 +146,7 @@ class Path:
     @property
     def end(self) -> tuple[float, float, float]:
         """The end pose integrated in closed form from the segments (yaw in ``(-pi, pi]``)."""
-        x, y, h = self._knots[-1]
+        x, y, h = self.knots[-1]
         return (x, y, normalize_angle(h))
 
     def pose_at(self, s: float) -> tuple[float, float, float]:
@@ -154,7 +162,7 @@ class Path:
             return tuple(self.goal)
         if s <= 0.0:
             return tuple(self.start)
-        for seg, knot in zip(self.segments, self._knots, strict=False):
+        for seg, knot in zip(self.segments, self.knots, strict=False):
             if s <= seg.length:
                 x, y, h = advance(knot, seg, s, self.turning_radius)
                 return (x, y, normalize_angle(h))
@@ -172,7 +180,7 @@ class Path:
         if not (math.isfinite(step) and step > 0.0):
             raise ValueError(f"step must be finite and positive, got {step!r}")
         pieces = [np.asarray([self.start], dtype=float)]
-        for seg, knot in zip(self.segments, self._knots, strict=False):
+        for seg, knot in zip(self.segments, self.knots, strict=False):
             if seg.length <= 0.0:
                 continue
             n = max(1, math.ceil(seg.length / step))

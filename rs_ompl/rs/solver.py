@@ -17,6 +17,19 @@ from .symmetry import apply_transform, transform_name
 from .validate import as_pose, as_pose_array, as_radius
 
 
+def _word_table():
+    """For each Table III type and Table II code, the final word as (steer, gear, Q1- index)."""
+    table = [[()] * 8]
+    for pattern in geo.PATTERNS[1:]:
+        q1 = [Segment(st, g, float(j)) for j, (st, g) in enumerate(pattern)]
+        table.append([tuple((s.steer, s.gear, int(s.length)) for s in apply_transform(q1, code))
+                      for code in range(8)])
+    return table
+
+
+_WORDS = _word_table()
+
+
 @dataclass(frozen=True, slots=True)
 class SolveStats:
     """How one query was solved (Section IV).
@@ -44,8 +57,7 @@ def _solve(start, goal, turning_radius):
     r = as_radius(turning_radius)
     k, code, _, l0, l1, l2, l3, l4, n, qphi = geo.solve(x0, y0, t0, x1, y1, t1, r)
     lengths = (l0, l1, l2, l3, l4)
-    q1 = [Segment(st, g, lengths[j] * r) for j, (st, g) in enumerate(geo.PATTERNS[k])]
-    segments = tuple(apply_transform(q1, code))
+    segments = tuple(Segment(st, g, lengths[j] * r) for st, g, j in _WORDS[k][code])
     path = Path((x0, y0, normalize_angle(t0)), (x1, y1, normalize_angle(t1)), r, segments)
     return path, k, code, n, qphi, lengths
 

@@ -14,6 +14,10 @@ def as_pose(value, name: str) -> tuple[float, float, float]:
         raise TypeError(f"{name} must be a sequence (x, y, yaw) of numbers, got {value!r}")
     if len(value) != 3:
         raise ValueError(f"{name} must have 3 elements (x, y, yaw), got {len(value)}")
+    x, y, yaw = value
+    if type(x) is float and type(y) is float and type(yaw) is float:  # noqa: E721 - fast path
+        if math.isfinite(x + y + yaw):
+            return x, y, yaw
     out = []
     for label, v in zip(("x", "y", "yaw"), value, strict=True):
         if not isinstance(v, (Real, np.number)):
@@ -27,6 +31,8 @@ def as_pose(value, name: str) -> tuple[float, float, float]:
 
 def as_radius(value, name: str = "turning_radius") -> float:
     """A finite, positive turning radius in metres."""
+    if type(value) is float and 0.0 < value < math.inf:  # noqa: E721 - fast path
+        return value
     if not isinstance(value, (Real, np.number)):
         raise TypeError(f"{name} must be a real number, got {value!r}")
     r = float(value)
