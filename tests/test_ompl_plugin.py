@@ -75,7 +75,11 @@ def test_planners_use_our_space_and_validator(planner):
     si = ss.getSpaceInformation()
     ss.setStateValidityChecker(ob.StateValidityCheckerFn(
         lambda s: bool(poses_valid(np.array([[s.getX(), s.getY(), s.getYaw()]]))[0])))
-    mv = rs_ompl.ReedsSheppMotionValidator(si, space, poses_valid, 0.05)
+    def first_invalid(poses):
+        bad = np.flatnonzero(~poses_valid(poses))
+        return int(bad[0]) if bad.size else -1
+
+    mv = rs_ompl.ReedsSheppMotionValidator(si, space, first_invalid, 0.05)
     si.setMotionValidator(mv)
     start, goal = (-6.0, 0.0, 0.0), (6.0, 0.0, -math.pi)  # OMPL's SO(2) range is [-pi, pi)
     ss.setStartAndGoalStates(_state(space, start), _state(space, goal))
@@ -97,6 +101,6 @@ def test_bad_max_gap():
     space = rs_ompl.GeometricReedsSheppStateSpace(1.0)
     si = ob.SpaceInformation(space)
     with pytest.raises(ValueError, match="max_gap"):
-        rs_ompl.ReedsSheppMotionValidator(si, space, lambda p: np.ones(len(p), bool), 0.0)
+        rs_ompl.ReedsSheppMotionValidator(si, space, lambda p: -1, 0.0)
     with pytest.raises(ValueError, match="turning_radius"):
         rs_ompl.GeometricReedsSheppStateSpace(-1.0)

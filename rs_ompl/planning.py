@@ -1,0 +1,284 @@
+"""Planning facade: ``plan(scene, ...) -> PlanResult`` with OMPL's planners on an FCL world.
+
+``space="geometric"`` plans with :class:`GeometricReedsSheppStateSpace` (our metric and curves)
+and :class:`ReedsSheppMotionValidator`; ``space="ompl"`` plans with OMPL's built-in
+``ReedsSheppStateSpace`` and its own ``DiscreteMotionValidator`` at the same resolution, on the
+same world, validity checker, objective and planner settings, for comparison.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .ompl_plugin.compat import ob, og, ou
+from .ompl_plugin.state_space import GeometricReedsSheppStateSpace
+from .ompl_plugin.motion_validator import ReedsSheppMotionValidator
+from .rs.path import Path, Segment
+from .rs.solver import shortest_path
+from .world.collision import World
+from .world.scene import Scene, load_any
+
+PLANNERS = {
+    "rrtstar": og.RRTstar,
+    "prmstar": og.PRMstar,
+    "rrtconnect": og.RRTConnect,
+    "bitstar": og.BITstar,
+    "informedrrtstar": og.InformedRRTstar,
+    "abitstar": og.ABITstar,
+    "lazyprmstar": og.LazyPRMstar,
+    "fmt": og.FMT,
+}
+SPACES = ("geometric", "ompl")
+# Default motion-check resolution: the largest distance (metres) any point of the vehicle body
+# moves between two checked footprints.
+RESOLUTION = 0.1
+# Simplification runs after planning for at most this fraction of the time limit.
+SIMPLIFY_SHARE = 0.1
+
+
+def path_step(vehicle, resolution: float = RESOLUTION) -> float:
+    """Arc length (metres) of the rear axle between checks so that no body point moves more
+    than ``resolution`` metres: a point at distance ``reach`` moves ``1 + reach / r`` times as far
+    as the rear-axle midpoint."""
+    return resolution / (1.0 + vehicle.reach / vehicle.turning_radius)
+
+
+@dataclass(frozen=True, eq=False)
+class PlanResult:
+    """The outcome of :func:`plan`. Poses are in the scene file's frame (metres, radians).
+
+    ``states``: the planner's states ``(K, 3)``; ``segments``: the Reeds-Shepp segments of each
+    of the ``K - 1`` edges; ``planning_time`` (s) covers planning and simplification;
+    ``stats``: planner and checker counters.
+    """
+
+    scene: str
+    planner: str
+    space: str
+    solved: bool
+    exact: bool
+    reason: str
+    length: float
+    cusps: int
+    states: np.ndarray
+    segments: tuple
+    planning_time: float
+    turning_radius: float
+    origin: tuple[float, float] = (0.0, 0.0)
+    stats: dict = field(default_factory=dict)
+
+    def edges(self) -> list[Path]:
+        """The Reeds-Shepp path of each edge, in the local frame (origin subtracted)."""
+        local = self.states - np.array([self.origin[0], self.origin[1], 0.0])
+        return [Path(tuple(local[i]), tuple(local[i + 1]), self.turning_radius, segs)
+                for i, segs in enumerate(self.segments)]
+
+    def poses(self, step: float = 0.1) -> np.ndarray:
+        """Poses at most ``step`` metres apart along the whole path, ``(N, 3)``; the first is the
+        start state and the last exactly the final state."""
+        if len(self.states) == 0:
+            return np.zeros((0, 3))
+        parts = [self.states[:1] - np.array([*self.origin, 0.0])]
+        for path in self.edges():
+            parts.append(path.sample(step)[1:])
+        out = np.concatenate(parts)
+        out[:, 0] += self.origin[0]
+        out[:, 1] += self.origin[1]
+        out[-1] = self.states[-1]
+        return out
+
+    def to_dict(self, step: float = 0.1) -> dict:
+        return {
+            "scene": self.scene, "planner": self.planner, "space": self.space,
+            "solved": self.solved, "exact": self.exact, "reason": self.reason,
+            "length": self.length, "cusps": self.cusps, "planning_time": self.planning_time,
+            "turning_radius": self.turning_radius, "stats": self.stats,
+            "states": self.states.tolist(),
+            "segments": [[{"steer": s.steer, "gear": s.gear, "length": s.length} for s in e]
+                         for e in self.segments],
+            "poses_step": step, "poses": self.poses(step).tolist() if self.solved else [],
+        }
+
+    def to_json(self, step: float = 0.1) -> str:
+        return json.dumps(self.to_dict(step))
+
+
+def _describe_invalid(world: World, pose, what: str) -> str | None:
+    if not world.in_bounds(np.asarray([pose]))[0]:
+        return f"{what} {tuple(round(v, 3) for v in pose)}: footprint leaves the bounds"
+    if world.collides(pose):
+        return f"{what} {tuple(round(v, 3) for v in pose)}: footprint collides with an obstacle"
+    return None
+
+
+def check_problem(scene: Scene, world: World) -> None:
+    """Errors that make planning pointless, raised before it starts."""
+    for pose, what in ((scene.start, "start"), (scene.goal, "goal")):
+        problem = _describe_invalid(world, pose, what)
+        if problem:
+            raise ValueError(problem)
+    xmin, xmax, ymin, ymax = scene.bounds
+    r = scene.vehicle.turning_radius
+    if 2.0 * r > max(xmax - xmin, ymax - ymin):
+        raise ValueError(f"vehicle.turning_radius {r} m: a turning circle ({2 * r} m) does not "
+                         f"fit in the bounds ({xmax - xmin} x {ymax - ymin} m)")
+
+
+def _make_space(kind: str, scene: Scene):
+    r = scene.vehicle.turning_radius
+    space = GeometricReedsSheppStateSpace(r) if kind == "geometric" else ob.ReedsSheppStateSpace(r)
+    bounds = ob.RealVectorBounds(2)
+    xmin, xmax, ymin, ymax = scene.bounds
+    bounds.setLow(0, xmin)
+    bounds.setHigh(0, xmax)
+    bounds.setLow(1, ymin)
+    bounds.setHigh(1, ymax)
+    space.setBounds(bounds)
+    return space
+
+
+def _state(space, pose):
+    s = ob.State(space)
+    s().setX(float(pose[0]))
+    s().setY(float(pose[1]))
+    yaw = float(pose[2])
+    s().setYaw(yaw - 2.0 * math.pi if yaw >= math.pi else yaw)
+    return s
+
+
+def _pose(state) -> tuple[float, float, float]:
+    return (state.getX(), state.getY(), state.getYaw())
+
+
+def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = "geometric",
+         seed: int | None = None, simplify: bool = True,
+         resolution: float = RESOLUTION) -> PlanResult:
+    """Plan a path for ``scene`` (a :class:`Scene` or a scene/TPCAP file path).
+
+    ``planner``: a key of :data:`PLANNERS`; ``time_limit``: seconds of planning (simplification
+    adds at most ``SIMPLIFY_SHARE`` of it); ``space``: ``"geometric"`` or ``"ompl"``; ``seed``:
+    seeds OMPL's random numbers (OMPL honours this only before its first random number in the
+    process: run one plan per process for reproducible sweeps); ``resolution``: the largest
+    body motion (metres) between checked footprints. The objective is path length.
+    """
+    if not isinstance(scene, Scene):
+        scene = load_any(scene)
+    if planner not in PLANNERS:
+        raise ValueError(f"planner must be one of {sorted(PLANNERS)}, got {planner!r}")
+    if space not in SPACES:
+        raise ValueError(f"space must be one of {SPACES}, got {space!r}")
+    if not (isinstance(time_limit, (int, float)) and math.isfinite(time_limit)
+            and time_limit > 0):
+        raise ValueError(f"time_limit must be a positive number of seconds, got {time_limit!r}")
+    if not (isinstance(resolution, (int, float)) and math.isfinite(resolution)
+            and resolution > 0):
+        raise ValueError(f"resolution must be a positive number of metres, got {resolution!r}")
+    world = World(scene)
+    check_problem(scene, world)
+    if seed is not None:
+        ou.RNG.setSeed(int(seed))
+
+    ompl_space = _make_space(space, scene)
+    ss = og.SimpleSetup(ompl_space)
+    si = ss.getSpaceInformation()
+    validity_checks = [0]
+
+    def is_valid(state) -> bool:
+        validity_checks[0] += 1
+        return world.is_valid(_pose(state))
+
+    ss.setStateValidityChecker(ob.StateValidityCheckerFn(is_valid))
+    step = path_step(scene.vehicle, resolution)
+    validator = None
+    if space == "geometric":
+        validator = ReedsSheppMotionValidator(si, ompl_space, world.first_invalid, step)
+        si.setMotionValidator(validator)
+    else:
+        si.setStateValidityCheckingResolution(step / ompl_space.getMaximumExtent())
+    start, goal = _state(ompl_space, scene.start), _state(ompl_space, scene.goal)
+    ss.setStartAndGoalStates(start, goal)
+    ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
+    algo = PLANNERS[planner](si)
+    ss.setPlanner(algo)
+    ss.setup()
+
+    t0 = time.perf_counter()
+    status = ss.solve(float(time_limit))
+    solved = bool(ss.haveSolutionPath())
+    exact = bool(ss.haveExactSolutionPath())
+    if solved and simplify and exact:
+        ss.simplifySolution(SIMPLIFY_SHARE * float(time_limit))
+    elapsed = time.perf_counter() - t0
+
+    stats = {"validity_checks": validity_checks[0], "collision_checks": world.checks,
+             "resolution_m": resolution, "path_step_m": step}
+    props = algo.getPlannerProgressProperties()
+    for key, name in (("iterations INTEGER", "iterations"), ("best cost REAL", "best_cost")):
+        if key in props:
+            try:
+                stats[name] = float(props[key]())
+            except (TypeError, ValueError):
+                pass
+    data = ob.PlannerData(si)
+    algo.getPlannerData(data)
+    stats["vertices"] = int(data.numVertices())
+    if isinstance(ompl_space, GeometricReedsSheppStateSpace):
+        stats.update(distance_calls=ompl_space.distance_calls,
+                     interpolate_calls=ompl_space.interpolate_calls, solves=ompl_space.solves)
+    if validator is not None:
+        stats.update(motions_checked=validator.motions_checked,
+                     motion_poses_checked=validator.poses_checked)
+
+    r = scene.vehicle.turning_radius
+    empty = PlanResult(scene.name, planner, space, False, False, "", math.inf, 0,
+                       np.zeros((0, 3)), (), elapsed, r, scene.origin, stats)
+    if not exact:
+        reason = "approximate solution only" if solved else f"no solution: {status}"
+        return _replace(empty, reason=f"{reason} within {time_limit} s")
+    path = ss.getSolutionPath()
+    local = [_pose(path.getState(i)) for i in range(path.getStateCount())]
+    local[-1] = scene.goal  # the goal state itself (an exact solution ends there)
+    edges = [shortest_path(local[i], local[i + 1], r) for i in range(len(local) - 1)]
+    problem = _recheck(world, edges, step / 4.0)
+    if space == "ompl":
+        problem = problem or _recheck_ompl(world, ompl_space, path, step / 4.0)
+    if problem:
+        return _replace(empty, reason=f"re-check failed: {problem}")
+    states = scene.to_file_frame(np.array(local))
+    gears = [s.gear for e in edges for s in e.segments if s.length > 0]
+    cusps = sum(1 for a, b in zip(gears, gears[1:], strict=False) if a != b)
+    return PlanResult(scene.name, planner, space, True, True, "exact solution",
+                      math.fsum(e.length for e in edges), cusps, states,
+                      tuple(tuple(Segment(*s) for s in e.segments) for e in edges), elapsed, r,
+                      scene.origin, stats)
+
+
+def _replace(result: PlanResult, **changes) -> PlanResult:
+    from dataclasses import replace
+
+    return replace(result, **changes)
+
+
+def _recheck(world: World, edges: list[Path], step: float) -> str | None:
+    """Re-check every edge of a solution at fine resolution (independent of the planner)."""
+    for i, edge in enumerate(edges):
+        poses = edge.sample(step)
+        bad = world.first_invalid(poses)
+        if bad >= 0:
+            return f"edge {i} invalid at pose {tuple(np.round(poses[bad], 3))}"
+    return None
+
+
+def _recheck_ompl(world: World, space, path, step: float) -> str | None:
+    """Re-check OMPL's own curves of a solution (they may differ from ours where words tie)."""
+    dense = og.PathGeometric(path)
+    count = max(2, int(math.ceil(dense.length() / step)) + 1)
+    dense.interpolate(count)
+    poses = np.array([_pose(dense.getState(i)) for i in range(dense.getStateCount())])
+    bad = world.first_invalid(poses)
+    return None if bad < 0 else f"OMPL curve invalid at {tuple(np.round(poses[bad], 3))}"

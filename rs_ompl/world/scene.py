@@ -1,0 +1,316 @@
+"""Scenes: obstacles, bounds, vehicle, start and goal; JSON and TPCAP loaders with validation.
+
+Every scene is kept in a local frame whose origin is ``Scene.origin`` (metres, in the file's
+frame), so that coordinates far from the file's origin (1e9 m) keep full precision: planning
+happens in the local frame and :meth:`Scene.to_file_frame` maps results back.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path as FilePath
+
+import numpy as np
+
+from .polygon import convex_hull, is_simple, signed_area
+from .vehicle import Vehicle
+
+TPCAP_VEHICLE = {"wheelbase": 2.8, "front_overhang": 0.96, "rear_overhang": 0.929,
+                 "width": 1.942}
+# Margin (metres) added on every side of the bounding box of start, goal and obstacle vertices
+# to make the bounds of a TPCAP case (the files give none).
+TPCAP_MARGIN = 3.0
+# Coordinates beyond this (metres) move the local origin to the start position.
+FAR = 1e4
+
+
+class SceneError(ValueError):
+    """A malformed scene; the message names the offending field."""
+
+
+@dataclass(frozen=True, eq=False)
+class PolygonObstacle:
+    """A simple polygon (not necessarily convex); ``vertices`` ``(n, 2)`` in metres."""
+
+    vertices: np.ndarray
+
+    def outline(self) -> np.ndarray:
+        return self.vertices
+
+    def shifted(self, dx: float, dy: float) -> PolygonObstacle:
+        return PolygonObstacle(self.vertices - np.array([dx, dy]))
+
+
+@dataclass(frozen=True, eq=False)
+class BoxObstacle:
+    """An oriented box: ``center`` (m), ``size`` (length, width in m), ``yaw`` (rad)."""
+
+    center: tuple[float, float]
+    size: tuple[float, float]
+    yaw: float = 0.0
+
+    def outline(self) -> np.ndarray:
+        hx, hy = 0.5 * self.size[0], 0.5 * self.size[1]
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        local = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
+        return np.column_stack([self.center[0] + c * local[:, 0] - s * local[:, 1],
+                                self.center[1] + s * local[:, 0] + c * local[:, 1]])
+
+    def shifted(self, dx: float, dy: float) -> BoxObstacle:
+        return BoxObstacle((self.center[0] - dx, self.center[1] - dy), self.size, self.yaw)
+
+
+@dataclass(frozen=True, eq=False)
+class MeshObstacle:
+    """A triangle mesh loaded with trimesh; collisions use its surface (FCL BVH model)."""
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    source: str = ""
+
+    def outline(self) -> np.ndarray:
+        return convex_hull(self.vertices[:, :2])
+
+    def shifted(self, dx: float, dy: float) -> MeshObstacle:
+        return MeshObstacle(self.vertices - np.array([dx, dy, 0.0]), self.faces, self.source)
+
+
+@dataclass(frozen=True, eq=False)
+class Scene:
+    """A planning problem in a local frame (see the module docstring); poses ``(x, y, yaw)``."""
+
+    name: str
+    bounds: tuple[float, float, float, float]  # xmin, xmax, ymin, ymax (local frame)
+    vehicle: Vehicle
+    start: tuple[float, float, float]
+    goal: tuple[float, float, float]
+    obstacles: tuple = ()
+    description: str = ""
+    origin: tuple[float, float] = (0.0, 0.0)
+    source: str = ""
+    meta: dict = field(default_factory=dict)
+
+    def to_file_frame(self, poses) -> np.ndarray:
+        """Poses of the local frame in the frame of the scene file."""
+        out = np.array(poses, dtype=float, copy=True)
+        out[..., 0] += self.origin[0]
+        out[..., 1] += self.origin[1]
+        return out
+
+
+# --- validation helpers -------------------------------------------------------------------
+
+
+def _number(value, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise SceneError(f"{where}: must be a number, got {value!r}")
+    f = float(value)
+    if not math.isfinite(f):
+        raise SceneError(f"{where}: must be finite, got {value!r}")
+    return f
+
+
+def _pose(value, where: str) -> tuple[float, float, float]:
+    if not isinstance(value, (list, tuple)) or len(value) != 3:
+        raise SceneError(f"{where}: must be [x, y, yaw], got {value!r}")
+    x, y, yaw = (_number(v, f"{where}[{i}]") for i, v in enumerate(value))
+    return x, y, math.remainder(yaw, 2 * math.pi)
+
+
+def _points(value, where: str, dims: int = 2) -> np.ndarray:
+    if not isinstance(value, (list, tuple)) or len(value) < 3:
+        raise SceneError(f"{where}: must be a list of at least 3 [x, y] points")
+    rows = []
+    for i, p in enumerate(value):
+        if not isinstance(p, (list, tuple)) or len(p) != dims:
+            raise SceneError(f"{where}[{i}]: must be [x, y], got {p!r}")
+        rows.append([_number(v, f"{where}[{i}][{k}]") for k, v in enumerate(p)])
+    return np.array(rows)
+
+
+def _polygon(vertices: np.ndarray, where: str) -> PolygonObstacle:
+    if len(vertices) > 2 and np.allclose(vertices[0], vertices[-1]):
+        vertices = vertices[:-1]  # a closing repeat of the first vertex
+    if len(vertices) < 3 or abs(signed_area(vertices)) <= 1e-12:
+        raise SceneError(f"{where}: polygon has no area")
+    if not is_simple(vertices):
+        raise SceneError(f"{where}: polygon edges cross (it must be simple)")
+    return PolygonObstacle(vertices)
+
+
+def _vehicle(value, where: str) -> Vehicle:
+    if not isinstance(value, dict):
+        raise SceneError(f"{where}: must be an object")
+    known = {"wheelbase", "front_overhang", "rear_overhang", "width", "turning_radius",
+             "max_steer"}
+    extra = set(value) - known
+    if extra:
+        raise SceneError(f"{where}: unknown field(s) {sorted(extra)}")
+    dims = {}
+    for key in ("wheelbase", "front_overhang", "rear_overhang", "width"):
+        if key not in value:
+            raise SceneError(f"{where}.{key}: missing")
+        dims[key] = _number(value[key], f"{where}.{key}")
+        if dims[key] < 0 or (dims[key] == 0 and key in ("wheelbase", "width")):
+            raise SceneError(f"{where}.{key}: must be positive, got {dims[key]}")
+    if ("turning_radius" in value) == ("max_steer" in value):
+        raise SceneError(f"{where}: give exactly one of turning_radius and max_steer")
+    if "turning_radius" in value:
+        r = _number(value["turning_radius"], f"{where}.turning_radius")
+        if r <= 0:
+            raise SceneError(f"{where}.turning_radius: must be positive, got {r}")
+        return Vehicle(turning_radius=r, **dims)
+    steer = _number(value["max_steer"], f"{where}.max_steer")
+    if not 0 < steer < math.pi / 2:
+        raise SceneError(f"{where}.max_steer: must be in (0, pi/2) radians, got {steer}")
+    return Vehicle.from_max_steer(max_steer=steer, **dims)
+
+
+def _obstacle(value, where: str, folder: FilePath):
+    if not isinstance(value, dict) or len(value) != 1:
+        raise SceneError(f"{where}: must be an object with one key: polygon, box or mesh")
+    (kind, spec), = value.items()
+    if kind == "polygon":
+        return _polygon(_points(spec, f"{where}.polygon"), f"{where}.polygon")
+    if kind == "box":
+        if not isinstance(spec, dict):
+            raise SceneError(f"{where}.box: must be an object")
+        c = spec.get("center")
+        s = spec.get("size")
+        if not isinstance(c, (list, tuple)) or len(c) != 2:
+            raise SceneError(f"{where}.box.center: must be [x, y]")
+        if not isinstance(s, (list, tuple)) or len(s) != 2:
+            raise SceneError(f"{where}.box.size: must be [length, width]")
+        center = tuple(_number(v, f"{where}.box.center[{i}]") for i, v in enumerate(c))
+        size = tuple(_number(v, f"{where}.box.size[{i}]") for i, v in enumerate(s))
+        if min(size) <= 0:
+            raise SceneError(f"{where}.box.size: must be positive, got {list(size)}")
+        return BoxObstacle(center, size, _number(spec.get("yaw", 0.0), f"{where}.box.yaw"))
+    if kind == "mesh":
+        if not isinstance(spec, str):
+            raise SceneError(f"{where}.mesh: must be a file name")
+        path = folder / spec
+        if not path.is_file():
+            raise SceneError(f"{where}.mesh: file not found: {path}")
+        import trimesh
+
+        try:
+            mesh = trimesh.load(str(path), force="mesh")
+        except Exception as exc:  # trimesh raises many kinds
+            raise SceneError(f"{where}.mesh: cannot load {path}: {exc}") from None
+        if len(mesh.faces) == 0:
+            raise SceneError(f"{where}.mesh: {path} has no triangles")
+        return MeshObstacle(np.asarray(mesh.vertices, float), np.asarray(mesh.faces, np.int64),
+                            str(path))
+    raise SceneError(f"{where}: unknown obstacle kind {kind!r} (polygon, box or mesh)")
+
+
+def _local(scene: Scene, always: bool = False) -> Scene:
+    """Move the origin to the start (``always``, or when the scene lies far from the origin)."""
+    if not always and max(abs(scene.start[0]), abs(scene.start[1])) <= FAR:
+        return scene
+    ox, oy = scene.start[0], scene.start[1]
+    xmin, xmax, ymin, ymax = scene.bounds
+    return Scene(
+        name=scene.name, bounds=(xmin - ox, xmax - ox, ymin - oy, ymax - oy),
+        vehicle=scene.vehicle, start=(0.0, 0.0, scene.start[2]),
+        goal=(scene.goal[0] - ox, scene.goal[1] - oy, scene.goal[2]),
+        obstacles=tuple(o.shifted(ox, oy) for o in scene.obstacles),
+        description=scene.description, origin=(ox, oy), source=scene.source, meta=scene.meta)
+
+
+def scene_from_dict(data: dict, folder: FilePath | str = ".", source: str = "") -> Scene:
+    """Validate a scene dictionary (the JSON schema of the README) and build the Scene."""
+    if not isinstance(data, dict):
+        raise SceneError("scene: must be a JSON object")
+    known = {"name", "description", "bounds", "vehicle", "start", "goal", "obstacles"}
+    extra = set(data) - known
+    if extra:
+        raise SceneError(f"scene: unknown field(s) {sorted(extra)}")
+    for key in ("bounds", "vehicle", "start", "goal"):
+        if key not in data:
+            raise SceneError(f"scene.{key}: missing")
+    name = data.get("name", FilePath(source).stem if source else "scene")
+    if not isinstance(name, str):
+        raise SceneError("scene.name: must be a string")
+    b = data["bounds"]
+    if not isinstance(b, dict) or set(b) != {"xmin", "xmax", "ymin", "ymax"}:
+        raise SceneError("scene.bounds: must be {xmin, xmax, ymin, ymax}")
+    xmin, xmax, ymin, ymax = (_number(b[k], f"scene.bounds.{k}") for k in
+                              ("xmin", "xmax", "ymin", "ymax"))
+    if not (xmin < xmax and ymin < ymax):
+        raise SceneError("scene.bounds: need xmin < xmax and ymin < ymax")
+    obstacles = data.get("obstacles", [])
+    if not isinstance(obstacles, list):
+        raise SceneError("scene.obstacles: must be a list")
+    folder = FilePath(folder)
+    scene = Scene(
+        name=name, bounds=(xmin, xmax, ymin, ymax),
+        vehicle=_vehicle(data["vehicle"], "scene.vehicle"),
+        start=_pose(data["start"], "scene.start"), goal=_pose(data["goal"], "scene.goal"),
+        obstacles=tuple(_obstacle(o, f"scene.obstacles[{i}]", folder)
+                        for i, o in enumerate(obstacles)),
+        description=str(data.get("description", "")), source=source)
+    return _local(scene)
+
+
+def load_scene(path) -> Scene:
+    """Load and validate a JSON scene file (schema in the README)."""
+    path = FilePath(path)
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise SceneError(f"scene file not found: {path}") from None
+    except json.JSONDecodeError as exc:
+        raise SceneError(f"{path}: not valid JSON: {exc}") from None
+    return scene_from_dict(data, path.parent, str(path))
+
+
+def load_tpcap(path, max_steer: float = 0.75) -> Scene:
+    """Load a TPCAP competition case (CSV, format in ``shared/tpcap/README.md``).
+
+    Uses the competition's vehicle with ``max_steer`` (radians) and bounds from the bounding box
+    of start, goal and obstacle vertices plus ``TPCAP_MARGIN`` metres on every side.
+    """
+    path = FilePath(path)
+    try:
+        text = path.read_text().strip()
+    except FileNotFoundError:
+        raise SceneError(f"TPCAP file not found: {path}") from None
+    try:
+        v = [float(t) for t in text.replace("\r", "").replace("\n", ",").split(",") if t.strip()]
+    except ValueError as exc:
+        raise SceneError(f"{path}: not a list of numbers: {exc}") from None
+    if len(v) < 7 or not all(math.isfinite(t) for t in v):
+        raise SceneError(f"{path}: too short or non-finite values")
+    n = int(v[6])
+    if n < 0 or v[6] != n or len(v) < 7 + n:
+        raise SceneError(f"{path}: bad obstacle count {v[6]}")
+    counts = [int(c) for c in v[7:7 + n]]
+    if len(v) != 7 + n + 2 * sum(counts):
+        raise SceneError(f"{path}: expected {7 + n + 2 * sum(counts)} values, got {len(v)}")
+    pos = 7 + n
+    obstacles = []
+    for i, c in enumerate(counts):
+        pts = np.array(v[pos:pos + 2 * c]).reshape(c, 2)
+        pos += 2 * c
+        obstacles.append(_polygon(pts, f"{path.name}: obstacle {i}"))
+    start = (v[0], v[1], math.remainder(v[2], 2 * math.pi))
+    goal = (v[3], v[4], math.remainder(v[5], 2 * math.pi))
+    allpts = np.vstack([np.array([start[:2], goal[:2]])] + [o.vertices for o in obstacles])
+    lo = allpts.min(axis=0) - TPCAP_MARGIN
+    hi = allpts.max(axis=0) + TPCAP_MARGIN
+    vehicle = Vehicle.from_max_steer(max_steer=max_steer, **TPCAP_VEHICLE)
+    scene = Scene(name=path.stem, bounds=(lo[0], hi[0], lo[1], hi[1]), vehicle=vehicle,
+                  start=start, goal=goal, obstacles=tuple(obstacles),
+                  description=f"TPCAP case {path.stem}", source=str(path),
+                  meta={"raw_start_yaw": v[2], "raw_goal_yaw": v[5]})
+    # TPCAP cases are near the origin, but their kin may not be: always plan near the start.
+    return _local(scene, always=True)
+
+
+def load_any(path, max_steer: float = 0.75) -> Scene:
+    """A JSON scene or a TPCAP CSV, by file extension."""
+    return load_tpcap(path, max_steer) if str(path).lower().endswith(".csv") else load_scene(path)
