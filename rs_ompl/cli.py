@@ -5,8 +5,27 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 
 from . import shortest_path
+
+SCENES_DIR = Path(__file__).resolve().parent.parent / "scenes"
+
+
+def bundled_scenes() -> list[Path]:
+    """The scene files shipped in the repository's ``scenes/`` folder."""
+    return sorted(SCENES_DIR.glob("*.json"))
+
+
+def resolve_scene(name: str) -> Path:
+    """A scene file path from a path or the name of a bundled scene."""
+    path = Path(name)
+    if path.is_file():
+        return path
+    for candidate in bundled_scenes():
+        if candidate.stem == name:
+            return candidate
+    raise ValueError(f"SCENE: no such file or bundled scene: {name!r} (see 'rs-ompl scenes')")
 
 
 def _cmd_path(args: argparse.Namespace) -> int:
@@ -34,6 +53,52 @@ def _cmd_path(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_scenes(args: argparse.Namespace) -> int:
+    from .world.scene import load_scene
+
+    for path in bundled_scenes():
+        scene = load_scene(path)
+        print(f"{path.stem:<22} {scene.description}")
+    return 0
+
+
+def _cmd_plan(args: argparse.Namespace) -> int:
+    from .planning import plan
+    from .world.scene import load_any
+
+    scene = load_any(resolve_scene(args.scene), max_steer=args.max_steer)
+    print(f"planning {scene.name} with {args.planner} on the {args.space} space for "
+          f"{args.time} s ...", file=sys.stderr, flush=True)
+    result = plan(scene, args.planner, args.time, args.space, args.seed, not args.no_simplify,
+                  args.resolution)
+    print(f"scene:    {scene.name}")
+    print(f"solved:   {result.solved} ({result.reason})")
+    if result.solved:
+        print(f"length:   {result.length:.3f} m")
+        print(f"cusps:    {result.cusps}")
+        print(f"states:   {len(result.states)}")
+    print(f"time:     {result.planning_time:.2f} s")
+    print("stats:    " + ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
+                                   for k, v in result.stats.items()))
+    if args.json:
+        Path(args.json).write_text(result.to_json(args.step))
+        print(f"wrote {args.json}", file=sys.stderr)
+    if args.plot:
+        from .viz import plot_plan
+
+        plot_plan(scene, result, args.plot)
+        print(f"wrote {args.plot}", file=sys.stderr)
+    if args.gif:
+        if result.solved:
+            from .viz import animate_plan
+
+            animate_plan(scene, result, args.gif)
+            print(f"wrote {args.gif}", file=sys.stderr)
+        else:
+            print("no GIF: the problem was not solved", file=sys.stderr)
+    return 0 if result.solved else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="rs-ompl", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -44,6 +109,28 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print the path as JSON")
     p.add_argument("--plot", metavar="FILE.png", help="draw the path (needs matplotlib)")
     p.set_defaults(func=_cmd_path)
+
+    from .ompl_plugin.planners import PLANNERS, RESOLUTION
+
+    q = sub.add_parser("plan", help="plan a manoeuvre in a scene (JSON scene or TPCAP CSV)")
+    q.add_argument("scene", metavar="SCENE", help="scene file, TPCAP .csv, or bundled name")
+    q.add_argument("--planner", default="rrtstar", choices=sorted(PLANNERS))
+    q.add_argument("--time", type=float, default=5.0, help="planning time limit in seconds")
+    q.add_argument("--space", default="geometric", choices=("geometric", "ompl"))
+    q.add_argument("--seed", type=int, default=None)
+    q.add_argument("--resolution", type=float, default=RESOLUTION,
+                   help="largest body motion between checked footprints, metres")
+    q.add_argument("--max-steer", type=float, default=0.75,
+                   help="TPCAP only: maximum steering angle in radians")
+    q.add_argument("--no-simplify", action="store_true")
+    q.add_argument("--plot", metavar="OUT.png")
+    q.add_argument("--gif", metavar="OUT.gif")
+    q.add_argument("--json", metavar="OUT.json")
+    q.add_argument("--step", type=float, default=0.1, help="pose spacing in --json, metres")
+    q.set_defaults(func=_cmd_plan)
+
+    s = sub.add_parser("scenes", help="list the bundled scenes")
+    s.set_defaults(func=_cmd_scenes)
     return parser
 
 

@@ -16,29 +16,30 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .ompl_plugin.compat import ob, og, ou
-from .ompl_plugin.state_space import GeometricReedsSheppStateSpace
 from .ompl_plugin.motion_validator import ReedsSheppMotionValidator
+from .ompl_plugin.planners import PLANNERS, RESOLUTION
+from .ompl_plugin.state_space import GeometricReedsSheppStateSpace
 from .rs.path import Path, Segment
 from .rs.solver import shortest_path
 from .world.collision import World
 from .world.scene import Scene, load_any
 
-PLANNERS = {
-    "rrtstar": og.RRTstar,
-    "prmstar": og.PRMstar,
-    "rrtconnect": og.RRTConnect,
-    "bitstar": og.BITstar,
-    "informedrrtstar": og.InformedRRTstar,
-    "abitstar": og.ABITstar,
-    "lazyprmstar": og.LazyPRMstar,
-    "fmt": og.FMT,
-}
 SPACES = ("geometric", "ompl")
-# Default motion-check resolution: the largest distance (metres) any point of the vehicle body
-# moves between two checked footprints.
-RESOLUTION = 0.1
 # Simplification runs after planning for at most this fraction of the time limit.
 SIMPLIFY_SHARE = 0.1
+
+
+def planner_params(scene: Scene) -> dict:
+    """Planner settings shared by both spaces (fairness). ``range`` (metres of Reeds-Shepp
+    length per extension) is 1.5 turning radii, which did best on the bundled scenes among 1, 1.5
+    and 3 radii (OMPL's default is a fifth of the space's extent); ``goal_bias`` 0.2 (OMPL: 0.05) because
+    parking goals sit in tight spots that uniform sampling rarely reaches. Planners without a
+    parameter ignore it."""
+    return {"range": RANGE_RADII * scene.vehicle.turning_radius, "goal_bias": GOAL_BIAS}
+
+
+RANGE_RADII = 1.5
+GOAL_BIAS = 0.2
 
 
 def path_step(vehicle, resolution: float = RESOLUTION) -> float:
@@ -157,14 +158,16 @@ def _pose(state) -> tuple[float, float, float]:
 
 def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = "geometric",
          seed: int | None = None, simplify: bool = True,
-         resolution: float = RESOLUTION) -> PlanResult:
+         resolution: float = RESOLUTION, params: dict | None = None) -> PlanResult:
     """Plan a path for ``scene`` (a :class:`Scene` or a scene/TPCAP file path).
 
     ``planner``: a key of :data:`PLANNERS`; ``time_limit``: seconds of planning (simplification
     adds at most ``SIMPLIFY_SHARE`` of it); ``space``: ``"geometric"`` or ``"ompl"``; ``seed``:
     seeds OMPL's random numbers (OMPL honours this only before its first random number in the
     process: run one plan per process for reproducible sweeps); ``resolution``: the largest
-    body motion (metres) between checked footprints. The objective is path length.
+    body motion (metres) between checked footprints; ``params``: OMPL planner parameters
+    (e.g. ``{"range": 4.0, "goal_bias": 0.1}``) over the defaults of :func:`planner_params`.
+    The objective is path length.
     """
     if not isinstance(scene, Scene):
         scene = load_any(scene)
@@ -178,10 +181,12 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     if not (isinstance(resolution, (int, float)) and math.isfinite(resolution)
             and resolution > 0):
         raise ValueError(f"resolution must be a positive number of metres, got {resolution!r}")
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 1):
+        raise ValueError(f"seed must be a positive integer (OMPL's rule), got {seed!r}")
     world = World(scene)
     check_problem(scene, world)
     if seed is not None:
-        ou.RNG.setSeed(int(seed))
+        ou.RNG.setSeed(seed)
 
     ompl_space = _make_space(space, scene)
     ss = og.SimpleSetup(ompl_space)
@@ -203,7 +208,12 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     start, goal = _state(ompl_space, scene.start), _state(ompl_space, scene.goal)
     ss.setStartAndGoalStates(start, goal)
     ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
-    algo = PLANNERS[planner](si)
+    algo = getattr(og, PLANNERS[planner])(si)
+    chosen = {**planner_params(scene), **(params or {})}
+    known = algo.params()
+    for name, value in chosen.items():
+        if known.hasParam(name):
+            known.setParam(name, str(value))
     ss.setPlanner(algo)
     ss.setup()
 

@@ -1,4 +1,7 @@
-"""Pictures of Reeds-Shepp paths with matplotlib (the optional ``plot`` extra)."""
+"""Pictures with matplotlib (the optional ``plot`` extra): paths, scenes, plans, animations.
+
+Forward pieces are blue, backward pieces red, cusps black crosses.
+"""
 
 from __future__ import annotations
 
@@ -6,7 +9,7 @@ import math
 
 import numpy as np
 
-from .rs.path import Path
+from .rs.path import Path, advance
 
 FORWARD_COLOUR = "tab:blue"
 BACKWARD_COLOUR = "tab:red"
@@ -19,68 +22,146 @@ def _pyplot():
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError as exc:  # pragma: no cover - depends on the environment
-        raise RuntimeError(
-            "plotting needs matplotlib: pip install 'rs_ompl[plot]'"
-        ) from exc
+        raise RuntimeError("plotting needs matplotlib: pip install 'rs_ompl[plot]'") from exc
     return plt
 
 
-def draw_path(ax, path: Path, step: float | None = None, arrows: int = 12) -> None:
-    """Draw ``path`` on a matplotlib axes: forward pieces blue, backward red, cusps marked."""
-    step = step or max(path.length / 400.0, 1e-3 * path.turning_radius)
-    s0 = 0.0
-    pose = path.start
-    from .rs.path import advance
-
-    arrow_every = max(path.length / max(arrows, 1), 1e-9)
-    for seg in path.segments:
-        if seg.length <= 0.0:
-            continue
-        n = max(2, math.ceil(seg.length / step) + 1)
-        s = np.linspace(0.0, seg.length, n)
-        pts = np.array([advance(pose, seg, si, path.turning_radius) for si in s])
-        colour = FORWARD_COLOUR if seg.gear > 0 else BACKWARD_COLOUR
-        ax.plot(pts[:, 0], pts[:, 1], color=colour, lw=2)
-        for sa in np.arange(math.ceil(s0 / arrow_every) * arrow_every, s0 + seg.length,
-                            arrow_every):
-            x, y, h = advance(pose, seg, sa - s0, path.turning_radius)
-            d = seg.gear * 0.25 * path.turning_radius
-            ax.annotate("", xy=(x + d * math.cos(h), y + d * math.sin(h)), xytext=(x, y),
-                        arrowprops={"arrowstyle": "->", "color": colour})
-        pose = advance(pose, seg, seg.length, path.turning_radius)
-        s0 += seg.length
-    # Cusps: where the gear changes between non-empty segments.
-    pose = path.start
-    last = None
-    for seg in path.segments:
-        if seg.length > 0.0:
-            if last is not None and last != seg.gear:
-                ax.plot(pose[0], pose[1], "kx", ms=10, mew=2)
-            last = seg.gear
-        pose = advance(pose, seg, seg.length, path.turning_radius)
-    for (x, y, h), mark in ((path.start, "go"), (path.goal, "ms")):
-        ax.plot(x, y, mark, ms=8)
-        ax.annotate("", xy=(x + 0.6 * path.turning_radius * math.cos(h),
-                            y + 0.6 * path.turning_radius * math.sin(h)),
-                    xytext=(x, y), arrowprops={"arrowstyle": "-|>", "color": "k"})
+def draw_paths(ax, paths: list[Path], offset=(0.0, 0.0), arrows: int = 12) -> None:
+    """Draw consecutive paths (shifted by ``offset``, metres) with gears, arrows and cusps."""
+    total = sum(p.length for p in paths) or 1.0
+    arrow_every = total / max(arrows, 1)
+    ox, oy = offset
+    s_done = 0.0
+    last_gear = None
+    for path in paths:
+        pose = path.start
+        r = path.turning_radius
+        for seg in path.segments:
+            if seg.length <= 0.0:
+                continue
+            if last_gear is not None and last_gear != seg.gear:
+                ax.plot(pose[0] + ox, pose[1] + oy, "kx", ms=9, mew=2, zorder=5)
+            last_gear = seg.gear
+            n = max(2, math.ceil(seg.length / (0.02 * total)) + 1)
+            pts = np.array([advance(pose, seg, s, r) for s in np.linspace(0, seg.length, n)])
+            colour = FORWARD_COLOUR if seg.gear > 0 else BACKWARD_COLOUR
+            ax.plot(pts[:, 0] + ox, pts[:, 1] + oy, color=colour, lw=2, zorder=4)
+            first = math.ceil(s_done / arrow_every) * arrow_every
+            for s in np.arange(first, s_done + seg.length, arrow_every):
+                x, y, h = advance(pose, seg, s - s_done, r)
+                d = seg.gear * 0.03 * total
+                ax.annotate("", xy=(x + ox + d * math.cos(h), y + oy + d * math.sin(h)),
+                            xytext=(x + ox, y + oy), zorder=5,
+                            arrowprops={"arrowstyle": "->", "color": colour})
+            pose = advance(pose, seg, seg.length, r)
+            s_done += seg.length
 
 
-def plot_path(path: Path, filename: str) -> None:
-    """Write a PNG of ``path`` to ``filename``."""
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(7, 6))
-    draw_path(ax, path)
-    ax.set_aspect("equal")
-    ax.grid(True, alpha=0.3)
-    ax.set_title(f"{path.word}   length {path.length:.4f} m, {path.cusps} cusp(s)")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
+def _legend(ax) -> None:
     from matplotlib.lines import Line2D
 
     ax.legend(handles=[Line2D([], [], color=FORWARD_COLOUR, lw=2, label="forward"),
                        Line2D([], [], color=BACKWARD_COLOUR, lw=2, label="backward"),
                        Line2D([], [], color="k", marker="x", ls="", label="cusp")],
-              loc="best")
+              loc="best", fontsize=8)
+
+
+def _pose_marker(ax, pose, colour, size) -> None:
+    x, y, h = pose
+    ax.plot(x, y, "o", color=colour, ms=6, zorder=6)
+    ax.arrow(x, y, size * math.cos(h), size * math.sin(h), width=0.02 * size,
+             color=colour, zorder=6, length_includes_head=True)
+
+
+def plot_path(path: Path, filename: str) -> None:
+    """Write a PNG of one path to ``filename``."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7, 6))
+    draw_paths(ax, [path])
+    size = 0.6 * path.turning_radius
+    _pose_marker(ax, path.start, "tab:green", size)
+    _pose_marker(ax, path.goal, "tab:purple", size)
+    ax.set_aspect("equal")
+    ax.grid(True, alpha=0.3)
+    ax.set_title(f"{path.word}   length {path.length:.4f} m, {path.cusps} cusp(s)")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    _legend(ax)
     fig.tight_layout()
     fig.savefig(filename, dpi=110)
+    plt.close(fig)
+
+
+def draw_scene(ax, scene) -> None:
+    """Bounds, obstacles and the start and goal footprints, in the scene file's frame."""
+    from matplotlib.patches import Polygon, Rectangle
+
+    ox, oy = scene.origin
+    xmin, xmax, ymin, ymax = scene.bounds
+    ax.add_patch(Rectangle((xmin + ox, ymin + oy), xmax - xmin, ymax - ymin, fill=False,
+                           ls="--", color="0.4"))
+    for obstacle in scene.obstacles:
+        pts = obstacle.outline() + np.array([ox, oy])
+        ax.add_patch(Polygon(pts, closed=True, color="0.55", alpha=0.8, zorder=2))
+    for pose, colour in ((scene.start, "tab:green"), (scene.goal, "tab:purple")):
+        corners = scene.vehicle.footprints([pose])[0] + np.array([ox, oy])
+        ax.add_patch(Polygon(corners, closed=True, fill=False, lw=2, color=colour, zorder=6))
+        _pose_marker(ax, (pose[0] + ox, pose[1] + oy, pose[2]), colour,
+                     0.5 * scene.vehicle.wheelbase)
+    ax.set_xlim(xmin + ox - 1, xmax + ox + 1)
+    ax.set_ylim(ymin + oy - 1, ymax + oy + 1)
+    ax.set_aspect("equal")
+
+
+def plot_plan(scene, result, filename: str, footprints: int = 12) -> None:
+    """Write a PNG of a scene and a plan: path, gears, cusps, footprints along the way."""
+    from matplotlib.patches import Polygon
+
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(9, 7))
+    draw_scene(ax, scene)
+    title = f"{scene.name}: {result.planner} / {result.space}"
+    if result.solved:
+        draw_paths(ax, result.edges(), scene.origin)
+        poses = result.poses(max(result.length / max(footprints, 1), 1e-3))
+        for pose in poses[1:-1]:
+            corners = scene.vehicle.footprints([pose])[0]
+            ax.add_patch(Polygon(corners, closed=True, fill=False, lw=0.6, color="0.3",
+                                 alpha=0.6, zorder=3))
+        title += f"   length {result.length:.2f} m, {result.cusps} cusp(s)"
+        _legend(ax)
+    else:
+        title += f"   not solved: {result.reason}"
+    ax.set_title(title, fontsize=10)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(filename, dpi=110)
+    plt.close(fig)
+
+
+def animate_plan(scene, result, filename: str, frames: int = 80, fps: int = 15) -> None:
+    """Write a GIF of the car driving the planned path."""
+    if not result.solved:
+        raise ValueError("cannot animate an unsolved plan")
+    from matplotlib.animation import FuncAnimation, PillowWriter
+    from matplotlib.patches import Polygon
+
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7, 5.5))
+    draw_scene(ax, scene)
+    draw_paths(ax, result.edges(), scene.origin, arrows=0)
+    poses = result.poses(max(result.length / frames, 1e-3))
+    body = Polygon(scene.vehicle.footprints([poses[0]])[0], closed=True, color="tab:orange",
+                   alpha=0.8, zorder=7)
+    ax.add_patch(body)
+    ax.set_title(f"{scene.name}: {result.length:.2f} m, {result.cusps} cusp(s)", fontsize=10)
+
+    def update(i):
+        body.set_xy(scene.vehicle.footprints([poses[i]])[0])
+        return (body,)
+
+    anim = FuncAnimation(fig, update, frames=len(poses), blit=True)
+    anim.save(filename, writer=PillowWriter(fps=fps))
     plt.close(fig)

@@ -3,7 +3,8 @@
 OMPL's planners, ``PathSimplifier`` and ``PathGeometric.interpolate`` call ``distance`` and
 ``interpolate`` of the space; here both come from :func:`rs_ompl.shortest_path`. The solved path
 of the most recent pairs is cached, so distance, interpolation and motion checking of the same
-pair solve it once (OMPL's own ``ReedsSheppStateSpace`` solves it 2-3 times per checked motion).
+pair solve it once (OMPL's own ``ReedsSheppStateSpace`` solves it 2-3 times per checked motion);
+``distance`` calls the compiled kernel directly, which costs less than a cache lookup.
 """
 
 from __future__ import annotations
@@ -11,8 +12,8 @@ from __future__ import annotations
 import math
 from collections import OrderedDict
 
+from ..rs.geometric import distance_one as _distance_kernel
 from ..rs.path import Path
-from ..rs.solver import distance as rs_distance
 from ..rs.solver import shortest_path
 from ..rs.validate import as_radius
 from .compat import ob
@@ -54,12 +55,11 @@ class GeometricReedsSheppStateSpace(ob.SE2StateSpace):
         return path
 
     def distance(self, s1, s2) -> float:
+        # The compiled kernel is cheaper than a cache lookup, so distances are not cached; OMPL
+        # states always hold finite numbers, so the kernel is called without re-validation.
         self.distance_calls += 1
-        key = (s1.getX(), s1.getY(), s1.getYaw(), s2.getX(), s2.getY(), s2.getYaw())
-        hit = self._cache.get(key)
-        if hit is not None:
-            return hit.length
-        return rs_distance(key[:3], key[3:], self.turning_radius)
+        return _distance_kernel(s1.getX(), s1.getY(), s1.getYaw(), s2.getX(), s2.getY(),
+                                s2.getYaw(), self.turning_radius)
 
     def interpolate(self, s1, s2, t, state) -> None:
         self.interpolate_calls += 1

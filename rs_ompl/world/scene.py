@@ -39,8 +39,6 @@ class PolygonObstacle:
     def outline(self) -> np.ndarray:
         return self.vertices
 
-    def shifted(self, dx: float, dy: float) -> PolygonObstacle:
-        return PolygonObstacle(self.vertices - np.array([dx, dy]))
 
 
 @dataclass(frozen=True, eq=False)
@@ -58,8 +56,6 @@ class BoxObstacle:
         return np.column_stack([self.center[0] + c * local[:, 0] - s * local[:, 1],
                                 self.center[1] + s * local[:, 0] + c * local[:, 1]])
 
-    def shifted(self, dx: float, dy: float) -> BoxObstacle:
-        return BoxObstacle((self.center[0] - dx, self.center[1] - dy), self.size, self.yaw)
 
 
 @dataclass(frozen=True, eq=False)
@@ -73,8 +69,6 @@ class MeshObstacle:
     def outline(self) -> np.ndarray:
         return convex_hull(self.vertices[:, :2])
 
-    def shifted(self, dx: float, dy: float) -> MeshObstacle:
-        return MeshObstacle(self.vertices - np.array([dx, dy, 0.0]), self.faces, self.source)
 
 
 @dataclass(frozen=True, eq=False)
@@ -130,8 +124,10 @@ def _points(value, where: str, dims: int = 2) -> np.ndarray:
     return np.array(rows)
 
 
-def _polygon(vertices: np.ndarray, where: str) -> PolygonObstacle:
-    if len(vertices) > 2 and np.allclose(vertices[0], vertices[-1]):
+def _polygon(vertices: np.ndarray, where: str, origin=(0.0, 0.0)) -> PolygonObstacle:
+    """A validated polygon obstacle, moved into the local frame first (for precision)."""
+    vertices = vertices - np.asarray(origin)
+    if len(vertices) > 3 and np.array_equal(vertices[0], vertices[-1]):
         vertices = vertices[:-1]  # a closing repeat of the first vertex
     if len(vertices) < 3 or abs(signed_area(vertices)) <= 1e-12:
         raise SceneError(f"{where}: polygon has no area")
@@ -168,12 +164,12 @@ def _vehicle(value, where: str) -> Vehicle:
     return Vehicle.from_max_steer(max_steer=steer, **dims)
 
 
-def _obstacle(value, where: str, folder: FilePath):
+def _obstacle(value, where: str, folder: FilePath, origin: tuple[float, float]):
     if not isinstance(value, dict) or len(value) != 1:
         raise SceneError(f"{where}: must be an object with one key: polygon, box or mesh")
     (kind, spec), = value.items()
     if kind == "polygon":
-        return _polygon(_points(spec, f"{where}.polygon"), f"{where}.polygon")
+        return _polygon(_points(spec, f"{where}.polygon"), f"{where}.polygon", origin)
     if kind == "box":
         if not isinstance(spec, dict):
             raise SceneError(f"{where}.box: must be an object")
@@ -187,7 +183,8 @@ def _obstacle(value, where: str, folder: FilePath):
         size = tuple(_number(v, f"{where}.box.size[{i}]") for i, v in enumerate(s))
         if min(size) <= 0:
             raise SceneError(f"{where}.box.size: must be positive, got {list(size)}")
-        return BoxObstacle(center, size, _number(spec.get("yaw", 0.0), f"{where}.box.yaw"))
+        return BoxObstacle((center[0] - origin[0], center[1] - origin[1]), size,
+                           _number(spec.get("yaw", 0.0), f"{where}.box.yaw"))
     if kind == "mesh":
         if not isinstance(spec, str):
             raise SceneError(f"{where}.mesh: must be a file name")
@@ -202,23 +199,20 @@ def _obstacle(value, where: str, folder: FilePath):
             raise SceneError(f"{where}.mesh: cannot load {path}: {exc}") from None
         if len(mesh.faces) == 0:
             raise SceneError(f"{where}.mesh: {path} has no triangles")
-        return MeshObstacle(np.asarray(mesh.vertices, float), np.asarray(mesh.faces, np.int64),
-                            str(path))
+        vertices = np.asarray(mesh.vertices, float) - np.array([origin[0], origin[1], 0.0])
+        return MeshObstacle(vertices, np.asarray(mesh.faces, np.int64), str(path))
     raise SceneError(f"{where}: unknown obstacle kind {kind!r} (polygon, box or mesh)")
 
 
-def _local(scene: Scene, always: bool = False) -> Scene:
-    """Move the origin to the start (``always``, or when the scene lies far from the origin)."""
-    if not always and max(abs(scene.start[0]), abs(scene.start[1])) <= FAR:
-        return scene
-    ox, oy = scene.start[0], scene.start[1]
-    xmin, xmax, ymin, ymax = scene.bounds
-    return Scene(
-        name=scene.name, bounds=(xmin - ox, xmax - ox, ymin - oy, ymax - oy),
-        vehicle=scene.vehicle, start=(0.0, 0.0, scene.start[2]),
-        goal=(scene.goal[0] - ox, scene.goal[1] - oy, scene.goal[2]),
-        obstacles=tuple(o.shifted(ox, oy) for o in scene.obstacles),
-        description=scene.description, origin=(ox, oy), source=scene.source, meta=scene.meta)
+def _origin(start) -> tuple[float, float]:
+    """The local frame's origin: the start position when the scene lies far from (0, 0)."""
+    if max(abs(start[0]), abs(start[1])) <= FAR:
+        return (0.0, 0.0)
+    return (start[0], start[1])
+
+
+def _to_local(pose, origin) -> tuple[float, float, float]:
+    return (pose[0] - origin[0], pose[1] - origin[1], pose[2])
 
 
 def scene_from_dict(data: dict, folder: FilePath | str = ".", source: str = "") -> Scene:
@@ -246,14 +240,15 @@ def scene_from_dict(data: dict, folder: FilePath | str = ".", source: str = "") 
     if not isinstance(obstacles, list):
         raise SceneError("scene.obstacles: must be a list")
     folder = FilePath(folder)
-    scene = Scene(
-        name=name, bounds=(xmin, xmax, ymin, ymax),
+    start = _pose(data["start"], "scene.start")
+    ox, oy = origin = _origin(start)
+    return Scene(
+        name=name, bounds=(xmin - ox, xmax - ox, ymin - oy, ymax - oy),
         vehicle=_vehicle(data["vehicle"], "scene.vehicle"),
-        start=_pose(data["start"], "scene.start"), goal=_pose(data["goal"], "scene.goal"),
-        obstacles=tuple(_obstacle(o, f"scene.obstacles[{i}]", folder)
+        start=_to_local(start, origin), goal=_to_local(_pose(data["goal"], "scene.goal"), origin),
+        obstacles=tuple(_obstacle(o, f"scene.obstacles[{i}]", folder, origin)
                         for i, o in enumerate(obstacles)),
-        description=str(data.get("description", "")), source=source)
-    return _local(scene)
+        description=str(data.get("description", "")), origin=origin, source=source)
 
 
 def load_scene(path) -> Scene:
@@ -291,24 +286,24 @@ def load_tpcap(path, max_steer: float = 0.75) -> Scene:
     counts = [int(c) for c in v[7:7 + n]]
     if len(v) != 7 + n + 2 * sum(counts):
         raise SceneError(f"{path}: expected {7 + n + 2 * sum(counts)} values, got {len(v)}")
+    # TPCAP cases are near the origin, but their kin may not be: always plan near the start.
+    origin = (v[0], v[1])
     pos = 7 + n
     obstacles = []
     for i, c in enumerate(counts):
         pts = np.array(v[pos:pos + 2 * c]).reshape(c, 2)
         pos += 2 * c
-        obstacles.append(_polygon(pts, f"{path.name}: obstacle {i}"))
-    start = (v[0], v[1], math.remainder(v[2], 2 * math.pi))
-    goal = (v[3], v[4], math.remainder(v[5], 2 * math.pi))
+        obstacles.append(_polygon(pts, f"{path.name}: obstacle {i}", origin))
+    start = (0.0, 0.0, math.remainder(v[2], 2 * math.pi))
+    goal = _to_local((v[3], v[4], math.remainder(v[5], 2 * math.pi)), origin)
     allpts = np.vstack([np.array([start[:2], goal[:2]])] + [o.vertices for o in obstacles])
     lo = allpts.min(axis=0) - TPCAP_MARGIN
     hi = allpts.max(axis=0) + TPCAP_MARGIN
     vehicle = Vehicle.from_max_steer(max_steer=max_steer, **TPCAP_VEHICLE)
-    scene = Scene(name=path.stem, bounds=(lo[0], hi[0], lo[1], hi[1]), vehicle=vehicle,
-                  start=start, goal=goal, obstacles=tuple(obstacles),
-                  description=f"TPCAP case {path.stem}", source=str(path),
-                  meta={"raw_start_yaw": v[2], "raw_goal_yaw": v[5]})
-    # TPCAP cases are near the origin, but their kin may not be: always plan near the start.
-    return _local(scene, always=True)
+    return Scene(name=path.stem, bounds=(lo[0], hi[0], lo[1], hi[1]), vehicle=vehicle,
+                 start=start, goal=goal, obstacles=tuple(obstacles),
+                 description=f"TPCAP case {path.stem}", origin=origin, source=str(path),
+                 meta={"raw_start_yaw": v[2], "raw_goal_yaw": v[5]})
 
 
 def load_any(path, max_steer: float = 0.75) -> Scene:

@@ -1,0 +1,15 @@
+"""Names of the OMPL geometric planners rs_ompl offers (no ompl import: the CLI lists them)."""
+
+PLANNERS = {
+    "rrtstar": "RRTstar",
+    "prmstar": "PRMstar",
+    "rrtconnect": "RRTConnect",
+    "bitstar": "BITstar",
+    "informedrrtstar": "InformedRRTstar",
+    "abitstar": "ABITstar",
+    "lazyprmstar": "LazyPRMstar",
+    "fmt": "FMT",
+}
+# Default motion-check resolution: the largest distance (metres) any point of the vehicle body
+# moves between two checked footprints.
+RESOLUTION = 0.1

@@ -1,0 +1,94 @@
+"""plan(): solutions that end exactly at the goal, re-checked independently; clear errors."""
+
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import rs_ompl
+from rs_ompl.planning import plan
+from rs_ompl.world import World, load_scene
+from rs_ompl.world.scene import scene_from_dict
+
+ROOT = Path(__file__).resolve().parent.parent
+VEHICLE = {"wheelbase": 2.8, "front_overhang": 0.96, "rear_overhang": 0.929, "width": 1.942,
+           "turning_radius": 3.0}
+
+
+def _independent_recheck(scene, result, step=0.02):
+    """Every pose along the returned path, in the scene's local frame, is valid."""
+    world = World(scene)
+    local = result.poses(step) - np.array([*scene.origin, 0.0])
+    assert world.poses_valid(local).all()
+    steps = np.hypot(*np.diff(result.poses(step)[:, :2], axis=0).T)
+    assert steps.max() <= step + 1e-9
+
+
+@pytest.mark.parametrize("space", ["geometric", "ompl"])
+def test_three_point_turn_solved_exactly(space):
+    scene = load_scene(ROOT / "scenes" / "three-point-turn.json")
+    result = plan(scene, "rrtconnect", 3.0, space, seed=3)
+    assert result.solved and result.exact, result.reason
+    assert tuple(result.states[-1]) == scene.goal
+    assert result.poses(0.1)[-1].tolist() == list(scene.goal)
+    assert result.cusps >= 1
+    total = sum(s.length for edge in result.segments for s in edge)
+    assert total == pytest.approx(result.length)
+    assert result.length >= rs_ompl.distance(scene.start, scene.goal, 3.0) - 1e-9
+    _independent_recheck(scene, result)
+    data = json.loads(result.to_json(0.5))
+    assert data["solved"] and data["poses"][-1] == list(scene.goal)
+
+
+def test_far_from_origin_scene_reports_in_file_frame():
+    far = {"name": "far", "bounds": {"xmin": 1e9 - 20, "xmax": 1e9 + 20, "ymin": -5e8 - 10,
+                                     "ymax": -5e8 + 10},
+           "vehicle": VEHICLE, "start": [1e9 - 10, -5e8, 0.0], "goal": [1e9 + 8, -5e8 + 1, 0.3],
+           "obstacles": [{"box": {"center": [1e9, -5e8 - 6], "size": [4, 4], "yaw": 0.2}}]}
+    scene = scene_from_dict(far)
+    assert scene.origin == (1e9 - 10, -5e8)
+    result = plan(scene, "rrtconnect", 2.0, seed=2)
+    assert result.solved
+    assert result.states[-1].tolist() == [1e9 + 8, -5e8 + 1, 0.3]
+    assert result.states[0].tolist() == [1e9 - 10, -5e8, 0.0]
+    _independent_recheck(scene, result)
+
+
+def test_unsolvable_problem_returns_after_the_time_limit():
+    walls = [{"polygon": [[4, -6], [4.5, -6], [4.5, 6], [4, 6]]}]  # a wall across the world
+    scene = scene_from_dict({"bounds": {"xmin": -6, "xmax": 14, "ymin": -6, "ymax": 6},
+                             "vehicle": VEHICLE, "start": [-2, 0, 0], "goal": [9, 0, 0],
+                             "obstacles": walls})
+    t = time.perf_counter()
+    result = plan(scene, "rrtstar", 1.0, seed=1)
+    assert time.perf_counter() - t < 1.0 + 1.5
+    assert not result.solved and "1.0 s" in result.reason
+    assert result.poses(0.1).shape == (0, 3)
+
+
+@pytest.mark.parametrize(("change", "message"), [
+    ({"start": [4.2, 0, 0]}, "start"),
+    ({"goal": [13.5, 0, 0]}, "goal .* bounds"),
+    ({"vehicle": {**VEHICLE, "turning_radius": 30.0}}, "turning_radius"),
+])
+def test_bad_problems_fail_before_planning(change, message):
+    data = {"bounds": {"xmin": -6, "xmax": 14, "ymin": -6, "ymax": 6}, "vehicle": VEHICLE,
+            "start": [-2, 0, 0], "goal": [9, 0, 0],
+            "obstacles": [{"box": {"center": [4.2, 0], "size": [1, 1]}}]}
+    data.update(change)
+    t = time.perf_counter()
+    with pytest.raises(ValueError, match=message):
+        plan(scene_from_dict(data), time_limit=5.0)
+    assert time.perf_counter() - t < 2.0
+
+
+@pytest.mark.parametrize(("kwargs", "message"), [
+    ({"planner": "astar"}, "planner"), ({"space": "se2"}, "space"),
+    ({"time_limit": -1}, "time_limit"), ({"seed": 0}, "seed"), ({"resolution": 0}, "resolution"),
+])
+def test_bad_arguments(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        plan(ROOT / "scenes" / "three-point-turn.json", **kwargs)
