@@ -33,9 +33,11 @@ def planner_params(scene: Scene) -> dict:
     """Planner settings shared by both spaces (fairness). ``range`` (metres of Reeds-Shepp
     length per extension) is 1.5 turning radii, which did best on the bundled scenes among 1, 1.5
     and 3 radii (OMPL's default is a fifth of the space's extent); ``goal_bias`` 0.2 (OMPL: 0.05) because
-    parking goals sit in tight spots that uniform sampling rarely reaches. Planners without a
-    parameter ignore it."""
-    return {"range": RANGE_RADII * scene.vehicle.turning_radius, "goal_bias": GOAL_BIAS}
+    parking goals sit in tight spots that uniform sampling rarely reaches; ``use_k_nearest`` 0
+    (RRT* family: rewire within a radius instead of the k nearest), which solved more of the
+    bundled scenes. Planners without a parameter ignore it."""
+    return {"range": RANGE_RADII * scene.vehicle.turning_radius, "goal_bias": GOAL_BIAS,
+            "use_k_nearest": 0}
 
 
 RANGE_RADII = 1.5
@@ -158,7 +160,8 @@ def _pose(state) -> tuple[float, float, float]:
 
 def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = "geometric",
          seed: int | None = None, simplify: bool = True,
-         resolution: float = RESOLUTION, params: dict | None = None) -> PlanResult:
+         resolution: float = RESOLUTION, params: dict | None = None,
+         progress_interval: float | None = None) -> PlanResult:
     """Plan a path for ``scene`` (a :class:`Scene` or a scene/TPCAP file path).
 
     ``planner``: a key of :data:`PLANNERS`; ``time_limit``: seconds of planning (simplification
@@ -166,7 +169,10 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     seeds OMPL's random numbers (OMPL honours this only before its first random number in the
     process: run one plan per process for reproducible sweeps); ``resolution``: the largest
     body motion (metres) between checked footprints; ``params``: OMPL planner parameters
-    (e.g. ``{"range": 4.0, "goal_bias": 0.1}``) over the defaults of :func:`planner_params`.
+    (e.g. ``{"range": 4.0, "goal_bias": 0.1}``) over the defaults of :func:`planner_params`;
+    ``progress_interval``: when given (seconds), ``stats["progress"]`` samples
+    ``[time, best cost, iterations]`` during planning (the anytime curve) and
+    ``stats["first_solution_time"]`` records when the first exact solution appeared.
     The objective is path length.
     """
     if not isinstance(scene, Scene):
@@ -201,7 +207,8 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     step = path_step(scene.vehicle, resolution)
     validator = None
     if space == "geometric":
-        validator = ReedsSheppMotionValidator(si, ompl_space, world.first_invalid, step)
+        validator = ReedsSheppMotionValidator(si, ompl_space, world.first_invalid, step,
+                                              world.any_invalid)
         si.setMotionValidator(validator)
     else:
         si.setStateValidityCheckingResolution(step / ompl_space.getMaximumExtent())
@@ -218,7 +225,9 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     ss.setup()
 
     t0 = time.perf_counter()
-    status = ss.solve(float(time_limit))
+    monitor = _Monitor(algo, ss.getProblemDefinition(), t0, float(time_limit),
+                       progress_interval)
+    status = ss.solve(ob.PlannerTerminationCondition(ob.PlannerTerminationConditionFn(monitor)))
     solved = bool(ss.haveSolutionPath())
     exact = bool(ss.haveExactSolutionPath())
     if solved and simplify and exact:
@@ -234,6 +243,9 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
                 stats[name] = float(props[key]())
             except (TypeError, ValueError):
                 pass
+    if progress_interval is not None:
+        stats["progress"] = monitor.samples
+    stats["first_solution_time"] = monitor.first_solution
     data = ob.PlannerData(si)
     algo.getPlannerData(data)
     stats["vertices"] = int(data.numVertices())
@@ -266,6 +278,44 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
                       math.fsum(e.length for e in edges), cusps, states,
                       tuple(tuple(Segment(*s) for s in e.segments) for e in edges), elapsed, r,
                       scene.origin, stats)
+
+
+class _Monitor:
+    """Planner termination condition that also records the anytime curve.
+
+    Called by the planner between iterations: stops at the time limit, notes when the problem
+    first has an exact solution and, every ``interval`` seconds, the best cost and iterations.
+    """
+
+    def __init__(self, algo, pdef, t0: float, limit: float, interval: float | None):
+        self._props = algo.getPlannerProgressProperties()
+        self._pdef = pdef
+        self._t0 = t0
+        self._limit = limit
+        self._interval = interval
+        self._next = 0.0
+        self.first_solution = None
+        self.samples: list[list[float]] = []
+
+    def _property(self, key: str) -> float:
+        if key not in self._props:
+            return math.nan
+        try:
+            return float(self._props[key]())
+        except (TypeError, ValueError):
+            return math.nan
+
+    def __call__(self) -> bool:
+        t = time.perf_counter() - self._t0
+        if self.first_solution is None and self._pdef.hasExactSolution():
+            self.first_solution = t
+        if self._interval is not None and t >= self._next:
+            cost = self._property("best cost REAL")
+            if math.isnan(cost) and self._pdef.hasExactSolution():
+                cost = self._pdef.getSolutionPath().length()
+            self.samples.append([t, cost, self._property("iterations INTEGER")])
+            self._next += self._interval
+        return t >= self._limit
 
 
 def _replace(result: PlanResult, **changes) -> PlanResult:

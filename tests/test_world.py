@@ -109,3 +109,13 @@ def test_mesh_obstacle_from_scene():
     cx, cy = pillar.vertices[:, :2].mean(axis=0)
     assert not world.is_valid((cx - 1.0, cy, 0.0))
     assert world.is_valid((cx - 6.0, cy - 2.0, 0.0))
+
+
+def test_any_invalid_agrees_with_first_invalid():
+    u = np.array([[0, 0], [10, 0], [10, 8], [7, 8], [7, 3], [3, 3], [3, 8], [0, 8]], float)
+    world = World(_scene([PolygonObstacle(u)]))
+    rng = np.random.default_rng(9)
+    for _ in range(200):
+        a = np.array([rng.uniform(-10, 14), rng.uniform(-6, 14), rng.uniform(-3, 3)])
+        poses = a + np.cumsum(rng.normal(0, 0.3, (int(rng.integers(1, 80)), 3)), axis=0)
+        assert world.any_invalid(poses) == (world.first_invalid(poses) >= 0)

@@ -3,7 +3,9 @@
 The curve is the one the state space uses (the cached solved path), sampled so that no two
 checked poses are more than ``max_gap`` metres apart along the path; ``first_invalid`` (an
 ``(N, 3) -> int`` function returning the index of the first invalid pose or -1, e.g.
-:meth:`rs_ompl.world.World.first_invalid`) checks them in one batch.
+:meth:`rs_ompl.world.World.first_invalid`) checks them in one batch, and ``any_invalid`` (an
+``(N, 3) -> bool`` function such as :meth:`rs_ompl.world.World.any_invalid`), when given,
+answers the plain yes/no form faster.
 """
 
 from __future__ import annotations
@@ -34,12 +36,14 @@ class ReedsSheppMotionValidator(ob.MotionValidator):
     """
 
     def __init__(self, si, space: GeometricReedsSheppStateSpace,
-                 first_invalid: Callable[[np.ndarray], int], max_gap: float):
+                 first_invalid: Callable[[np.ndarray], int], max_gap: float,
+                 any_invalid: Callable[[np.ndarray], bool] | None = None):
         super().__init__(si)
         if not (math.isfinite(max_gap) and max_gap > 0.0):
             raise ValueError(f"max_gap must be finite and positive, got {max_gap!r}")
         self._space = space
         self._first_invalid = first_invalid
+        self._any_invalid = any_invalid
         self.max_gap = float(max_gap)
         self.motions_checked = 0
         self.poses_checked = 0
@@ -53,6 +57,11 @@ class ReedsSheppMotionValidator(ob.MotionValidator):
         return index, poses
 
     def checkMotion(self, s1, s2, last_valid=None) -> bool:  # noqa: N802 - OMPL's name
+        if last_valid is None and self._any_invalid is not None:
+            poses = self._space.path(s1, s2).sample(self.max_gap)
+            self.motions_checked += 1
+            self.poses_checked += len(poses)
+            return not self._any_invalid(poses)
         index, poses = self.check(s1, s2)
         if index < 0:
             return True

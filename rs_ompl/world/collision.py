@@ -129,6 +129,26 @@ class World:
                 return i
         return -1
 
+    def any_invalid(self, poses) -> bool:
+        """Whether some pose of ``(N, 3)`` poses is invalid; FCL checks run coarse to fine
+        (every 16th pose, then every 8th, ...), so a collision anywhere is found early."""
+        poses = np.atleast_2d(np.asarray(poses, dtype=float))
+        if not self.in_bounds(poses).all():
+            return True
+        near = np.flatnonzero(self._near_obstacle(poses))
+        if near.size == 0:
+            return False
+        seen = np.zeros(near.size, dtype=bool)
+        stride = 16
+        while stride >= 1:
+            for k in range(0, near.size, stride):
+                if not seen[k]:
+                    seen[k] = True
+                    if self.collides(poses[near[k]]):
+                        return True
+            stride //= 2
+        return False
+
     def clearance(self, pose) -> float:
         """Distance (metres) from the footprint at ``pose`` to the nearest obstacle; 0 when
         touching. Bounds are not obstacles here."""

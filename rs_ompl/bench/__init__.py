@@ -1,0 +1,1 @@
+"""Benchmark suite: planner sweeps ours vs OMPL's ReedsSheppStateSpace, logs, database, reports."""
