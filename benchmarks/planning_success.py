@@ -40,7 +40,7 @@ def run_one(task):
     proc = subprocess.run([sys.executable, "-c", RUN, str(scene), planner, str(limit), space,
                            str(seed)], capture_output=True, text=True, timeout=10 * limit + 120)
     if proc.returncode != 0:
-        error = (proc.stderr.strip().splitlines() or ["exit status %d" % proc.returncode])[-1]
+        error = (proc.stderr.strip().splitlines() or [f"exit status {proc.returncode}"])[-1]
         print(f"\n{task[0].stem} {task[3]} seed {task[4]}: {error}", file=sys.stderr)
         return task, {"solved": False, "error": error}
     return task, json.loads(proc.stdout.strip().splitlines()[-1])

@@ -131,6 +131,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("scenes", help="list the bundled scenes")
     s.set_defaults(func=_cmd_scenes)
+
+    from .bench.cli import add_parser as add_bench
+
+    add_bench(sub)
     return parser
 
 

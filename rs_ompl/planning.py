@@ -30,10 +30,12 @@ SIMPLIFY_SHARE = 0.1
 
 
 def planner_params(scene: Scene) -> dict:
-    """Planner settings shared by both spaces (fairness). ``range`` (metres of Reeds-Shepp
-    length per extension) is 1.5 turning radii, which did best on the bundled scenes among 1, 1.5
-    and 3 radii (OMPL's default is a fifth of the space's extent); ``goal_bias`` 0.2 (OMPL: 0.05) because
-    parking goals sit in tight spots that uniform sampling rarely reaches; ``use_k_nearest`` 0
+    """Planner settings shared by both spaces (fairness).
+
+    ``range`` (metres of Reeds-Shepp length per extension) is 1.5 turning radii, which did best
+    on the bundled scenes among 1, 1.5 and 3 radii (OMPL's default is a fifth of the space's
+    extent); ``goal_bias`` 0.2 (OMPL: 0.05) because parking goals sit in tight spots that
+    uniform sampling rarely reaches; ``use_k_nearest`` 0
     (RRT* family: rewire within a radius instead of the k nearest), which solved more of the
     bundled scenes. Planners without a parameter ignore it."""
     return {"range": RANGE_RADII * scene.vehicle.turning_radius, "goal_bias": GOAL_BIAS,

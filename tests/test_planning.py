@@ -1,7 +1,6 @@
 """plan(): solutions that end exactly at the goal, re-checked independently; clear errors."""
 
 import json
-import math
 import time
 from pathlib import Path
 

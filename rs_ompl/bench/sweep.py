@@ -76,7 +76,8 @@ def run_sweep(specs: list[RunSpec], out, jobs: int = 1, scheduler: str | None = 
     bar = Progress(len(todo)) if progress and todo else None
     try:
         if scheduler:
-            from dask.distributed import Client, as_completed as dask_completed
+            from dask.distributed import Client
+            from dask.distributed import as_completed as dask_completed
 
             with Client(scheduler) as client:
                 futures = client.map(execute_in_subprocess, todo, pure=False)

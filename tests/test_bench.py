@@ -1,0 +1,150 @@
+"""The benchmark suite end to end: tiny sweep, OMPL log, Planner Arena database, plots, Dask."""
+
+import math
+import sqlite3
+from pathlib import Path
+
+import pytest
+
+from rs_ompl.bench.formats import RUN_PROPERTIES, write_all
+from rs_ompl.bench.report import write_report
+from rs_ompl.bench.sweep import make_specs, run_sweep
+from rs_ompl.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENES = [str(ROOT / "scenes" / "three-point-turn.json"),
+          str(ROOT / "scenes" / "reverse-bay-parking.json")]
+
+
+def parse_ompl_log(text: str) -> dict:
+    """An independent reader of OMPL's benchmark log grammar (the parts we write)."""
+    lines = text.splitlines()
+    i = 0
+    assert lines[i].startswith("OMPL version ")
+    i += 1
+    assert lines[i].startswith("Experiment ")
+    i += 1
+    assert lines[i].startswith("Running on ") and lines[i + 1].startswith("Starting at ")
+    i += 2
+    for _ in range(2):  # setup and cpuinfo blocks
+        assert lines[i] == "<<<|"
+        while lines[i] != "|>>>":
+            i += 1
+        i += 1
+    assert lines[i].endswith(" is the random seed")
+    float(lines[i + 1].split()[0])
+    assert lines[i + 1].endswith(" seconds per run")
+    assert lines[i + 2].endswith(" MB per run")
+    assert lines[i + 3].endswith(" runs per planner")
+    assert lines[i + 4].endswith(" seconds spent to collect the data")
+    assert lines[i + 5].endswith(" enum types")
+    i += 6
+    n_planners = int(lines[i].split()[0])
+    i += 1
+    planners = {}
+    for _ in range(n_planners):
+        name = lines[i]
+        n_common = int(lines[i + 1].split()[0])
+        i += 2 + n_common
+        n_props = int(lines[i].split()[0])
+        props = lines[i + 1:i + 1 + n_props]
+        assert all(p.rsplit(" ", 1)[1] in ("REAL", "INTEGER", "BOOLEAN") for p in props)
+        i += 1 + n_props
+        n_runs = int(lines[i].split()[0])
+        runs = []
+        for line in lines[i + 1:i + 1 + n_runs]:
+            cells = line.split("; ")
+            assert cells[-1] == "" and len(cells) - 1 == n_props
+            runs.append(dict(zip([p.rsplit(" ", 1)[0] for p in props], cells[:-1],
+                                 strict=True)))
+        i += 1 + n_runs
+        n_prog = int(lines[i].split()[0])
+        i += 1 + n_prog
+        n_prog_runs = int(lines[i].split()[0])
+        for line in lines[i + 1:i + 1 + n_prog_runs]:
+            for sample in filter(None, line.split(";")):
+                values = sample.split(",")
+                assert len(values) == n_prog + 1 and values[-1] == ""
+                float(values[0])
+        i += 1 + n_prog_runs
+        assert lines[i] == "."
+        i += 1
+        planners[name] = runs
+    assert i == len(lines)
+    return planners
+
+
+@pytest.fixture(scope="module")
+def sweep(tmp_path_factory):
+    out = tmp_path_factory.mktemp("bench")
+    specs = make_specs(SCENES, ["rrtstar", "rrtconnect"], ["geometric", "ompl"], 2, 1.0)
+    records = run_sweep(specs, out, jobs=2, progress=False)
+    return out, specs, records
+
+
+def test_sweep_records(sweep):
+    out, specs, records = sweep
+    assert len(records) == len(specs) == 16
+    assert not [r for r in records if r.get("error")]
+    assert sum(r["solved"] for r in records) >= 8
+    rrtstar = [r for r in records if r["planner"] == "rrtstar"]
+    assert all(r["progress"] for r in rrtstar)
+    ours = [r for r in records if r["space"] == "geometric"]
+    assert all(r["distance_calls"] > 0 for r in ours)
+    assert all(r["peak_memory_mb"] > 10 for r in records)
+
+
+def test_resume_skips_finished(sweep):
+    out, specs, records = sweep
+    before = {p.name: p.stat().st_mtime_ns for p in (out / "runs").glob("*.json")}
+    again = run_sweep(specs, out, jobs=2, progress=False)
+    after = {p.name: p.stat().st_mtime_ns for p in (out / "runs").glob("*.json")}
+    assert before == after and len(again) == 16
+
+
+def test_log_database_and_report(sweep):
+    out, specs, records = sweep
+    files = write_all(records, out)
+    logs = sorted(files["logs"].glob("*.log"))
+    assert len(logs) == 2
+    total = 0
+    for log in logs:
+        planners = parse_ompl_log(log.read_text())
+        assert len(planners) == 4  # 2 planners x 2 spaces
+        for runs in planners.values():
+            assert len(runs) == 2
+            total += len(runs)
+            for run in runs:
+                assert run["solved"] in ("0", "1")
+                assert math.isfinite(float(run["time"]))
+    assert total == 16
+    con = sqlite3.connect(files["db"])
+    tables = {r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+    assert {"experiments", "plannerConfigs", "enums", "runs", "progress"} <= tables
+    assert con.execute("SELECT COUNT(*) FROM experiments").fetchone()[0] == 2
+    assert con.execute("SELECT COUNT(*) FROM plannerConfigs").fetchone()[0] == 4
+    assert con.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == 16
+    assert con.execute("SELECT COUNT(*) FROM progress").fetchone()[0] > 0
+    cols = {r[1] for r in con.execute("PRAGMA table_info(runs)")}
+    assert {n.replace(" ", "_") for n, _, _ in RUN_PROPERTIES} <= cols
+    con.close()
+    md = write_report(out, speed_json=ROOT / "benchmarks" / "results" / "solver_speed.json")
+    text = md.read_text()
+    assert "three-point-turn" in text and "geometric" in text and "ompl" in text
+    for png in ("success.png", "cost_vs_time.png", "first_solution.png"):
+        assert (out / png).stat().st_size > 5000
+
+
+def test_dask_local_cluster(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
+                                  dashboard_address=None) as cluster:
+        specs = make_specs(SCENES[:1], ["rrtconnect"], ["geometric", "ompl"], 1, 0.5)
+        records = run_sweep(specs, tmp_path, scheduler=cluster.scheduler_address,
+                            progress=False)
+    assert len(records) == 2 and all(r["solved"] for r in records)
+
+
+def test_cli_report_errors(capsys):
+    assert main(["bench", "report", "/no/such/folder"]) == 2
+    assert "RESULTS" in capsys.readouterr().err
