@@ -232,6 +232,8 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     status = ss.solve(ob.PlannerTerminationCondition(ob.PlannerTerminationConditionFn(monitor)))
     solved = bool(ss.haveSolutionPath())
     exact = bool(ss.haveExactSolutionPath())
+    if exact and monitor.first_solution is None:  # planners that stop at their first solution
+        monitor.first_solution = time.perf_counter() - t0
     if solved and simplify and exact:
         ss.simplifySolution(SIMPLIFY_SHARE * float(time_limit))
     elapsed = time.perf_counter() - t0
@@ -296,7 +298,7 @@ class _Monitor:
         self._limit = limit
         self._interval = interval
         self._next = 0.0
-        self.first_solution = None
+        self.first_solution: float | None = None
         self.samples: list[list[float]] = []
 
     def _property(self, key: str) -> float:
@@ -309,7 +311,9 @@ class _Monitor:
 
     def __call__(self) -> bool:
         t = time.perf_counter() - self._t0
-        if self.first_solution is None and self._pdef.hasExactSolution():
+        if self.first_solution is None and (
+                math.isfinite(self._property("best cost REAL")) or self._pdef.hasExactSolution()):
+            # RRT* and kin report a finite best cost long before they hand the path over.
             self.first_solution = t
         if self._interval is not None and t >= self._next:
             cost = self._property("best cost REAL")
