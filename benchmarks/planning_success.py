@@ -1,12 +1,12 @@
 """Success rate and median length of RRT* on the bundled scenes and the TPCAP cases.
 
     python benchmarks/planning_success.py [--time 10] [--seeds 10] [--tpcap-seeds 1]
-        [--planner rrtstar] [--jobs 2] [--only NAME ...] [--json out.json]
+        [--planner rrtstar] [--jobs 2] [--only NAME ...] [--out DIR] [--json out.json]
 
-Every run is a fresh process (OMPL seeds its random numbers once per process), ``--jobs`` at a
-time. Bundled scenes run with our space; TPCAP cases (``../shared/tpcap`` when present) run with
-both our space and OMPL's ``ReedsSheppStateSpace`` on the same world and seeds. Prints a table
-and writes JSON.
+A sweep of the benchmark suite (``rs_ompl.bench``: one fresh process per run, ``--jobs`` at a
+time, resumable under ``--out``): bundled scenes with our space; TPCAP cases
+(``../shared/tpcap`` when present) with both our space and OMPL's ``ReedsSheppStateSpace`` on the
+same world and seeds. Prints a table and writes JSON.
 """
 
 from __future__ import annotations
@@ -16,34 +16,18 @@ import json
 import os
 import platform
 import statistics
-import subprocess
-import sys
+import tempfile
 import time
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-TPCAP = ROOT.parent / "shared" / "tpcap"
+from rs_ompl.bench.sweep import make_specs, run_sweep
+from rs_ompl.cli import bundled_scenes
 
-RUN = """
-import json, sys
-from rs_ompl.planning import plan
-r = plan(sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4], int(sys.argv[5]))
-print(json.dumps({"solved": r.solved, "length": r.length, "cusps": r.cusps,
-                  "time": r.planning_time, "reason": r.reason,
-                  "vertices": r.stats.get("vertices"), "iterations": r.stats.get("iterations")}))
-"""
+TPCAP = Path(__file__).resolve().parent.parent.parent / "shared" / "tpcap"
 
 
-def run_one(task):
-    scene, planner, limit, space, seed = task
-    proc = subprocess.run([sys.executable, "-c", RUN, str(scene), planner, str(limit), space,
-                           str(seed)], capture_output=True, text=True, timeout=10 * limit + 120)
-    if proc.returncode != 0:
-        error = (proc.stderr.strip().splitlines() or [f"exit status {proc.returncode}"])[-1]
-        print(f"\n{task[0].stem} {task[3]} seed {task[4]}: {error}", file=sys.stderr)
-        return task, {"solved": False, "error": error}
-    return task, json.loads(proc.stdout.strip().splitlines()[-1])
+def _median(values):
+    return statistics.median(values) if values else float("nan")
 
 
 def main() -> None:
@@ -54,48 +38,41 @@ def main() -> None:
     ap.add_argument("--planner", default="rrtstar")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--only", nargs="*", default=None, help="scene names to run")
+    ap.add_argument("--out", default=None, help="sweep folder (default: a temporary one)")
     ap.add_argument("--json", default="benchmarks/results/planning_success.json")
     args = ap.parse_args()
-    tasks = []
-    for path in sorted((ROOT / "scenes").glob("*.json")):
-        if args.only is None or path.stem in args.only:
-            tasks += [(path, args.planner, args.time, "geometric", s)
-                      for s in range(1, args.seeds + 1)]
-    cases = sorted(TPCAP.glob("Case*.csv"), key=lambda p: int(p.stem[4:])) if TPCAP.is_dir() else []
-    for path in cases:
-        if args.only is None or path.stem in args.only:
-            for space in ("geometric", "ompl"):
-                tasks += [(path, args.planner, args.time, space, s)
-                          for s in range(1, args.tpcap_seeds + 1)]
-    results = []
-    t0 = time.time()
-    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        for i, (task, res) in enumerate(pool.map(run_one, tasks), 1):
-            results.append((task, res))
-            left = (time.time() - t0) / i * (len(tasks) - i)
-            print(f"\r[{i}/{len(tasks)}] {task[0].stem:<22} {task[3]:<9} seed {task[4]}: "
-                  f"{'solved' if res.get('solved') else 'failed'}   ~{left:.0f} s left   ",
-                  end="", file=sys.stderr, flush=True)
-    print(file=sys.stderr)
-    table = {}
-    for (scene, _, _, space, _), res in results:
-        row = table.setdefault((scene.stem, space), {"runs": 0, "solved": 0, "lengths": [],
-                                                     "cusps": [], "vertices": []})
+
+    def chosen(paths):
+        return [str(p) for p in paths if args.only is None or p.stem in args.only]
+
+    cases = sorted(TPCAP.glob("Case*.csv"), key=lambda p: int(p.stem[4:])) if TPCAP.is_dir() \
+        else []
+    specs = make_specs(chosen(bundled_scenes()), [args.planner], ["geometric"], args.seeds,
+                       args.time)
+    specs += make_specs(chosen(cases), [args.planner], ["geometric", "ompl"],
+                        args.tpcap_seeds, args.time)
+    with tempfile.TemporaryDirectory() as tmp:
+        records = run_sweep(specs, args.out or tmp, args.jobs)
+    table: dict = {}
+    for r in records:
+        row = table.setdefault((r.get("scene_name") or Path(r["scene"]).stem, r["space"]),
+                               {"runs": 0, "solved": 0, "lengths": [], "cusps": [],
+                                "vertices": []})
         row["runs"] += 1
-        if res.get("solved"):
+        if r.get("error"):
+            print(f"{r['key']}: {r['error']}")
+        if r.get("solved"):
             row["solved"] += 1
-            row["lengths"].append(res["length"])
-            row["cusps"].append(res["cusps"])
-        if res.get("vertices") is not None:
-            row["vertices"].append(res["vertices"])
+            row["lengths"].append(r["length"])
+            row["cusps"].append(r["cusps"])
+        if r.get("vertices") is not None:
+            row["vertices"].append(r["vertices"])
     print(f"{args.planner}, {args.time:g} s per run")
     print(f"{'scene':<22} {'space':<10} {'solved':>8} {'median length':>14} {'median cusps':>13} "
           f"{'median vertices':>16}")
     out_rows = []
     for (name, space), row in table.items():
-        med = statistics.median(row["lengths"]) if row["lengths"] else float("nan")
-        cus = statistics.median(row["cusps"]) if row["cusps"] else float("nan")
-        ver = statistics.median(row["vertices"]) if row["vertices"] else float("nan")
+        med, cus, ver = (_median(row[k]) for k in ("lengths", "cusps", "vertices"))
         print(f"{name:<22} {space:<10} {row['solved']:>3}/{row['runs']:<4} {med:>14.2f} "
               f"{cus:>13.1f} {ver:>16.0f}")
         out_rows.append({"scene": name, "space": space, "runs": row["runs"],

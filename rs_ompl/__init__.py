@@ -27,10 +27,10 @@ def __getattr__(name: str):
     raise AttributeError(f"module 'rs_ompl' has no attribute {name!r}")
 
 
-__all__ = [
+__all__ = [  # the math layer's names (rs_ompl.rs.__all__) and the lazy OMPL adapter
     "GeometricReedsSheppStateSpace",
-    "ReedsSheppMotionValidator",
     "Path",
+    "ReedsSheppMotionValidator",
     "Segment",
     "SolveStats",
     "distance",

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -148,5 +149,18 @@ def main(argv: list[str] | None = None) -> int:
         return 2
 
 
+def run() -> None:
+    """Console-script entry point: ``main`` and a hard exit with its status.
+
+    ompl 1.7.0's BIT* and ABIT* crash in static destructors at interpreter exit (status 139)
+    even with the compat shim; everything is written by then, so the process leaves without
+    running them.
+    """
+    code = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    run()

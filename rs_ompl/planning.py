@@ -121,12 +121,19 @@ def _describe_invalid(world: World, pose, what: str) -> str | None:
     return None
 
 
-def check_problem(scene: Scene, world: World) -> None:
-    """Errors that make planning pointless, raised before it starts."""
+def check_problem(scene: Scene, world: World, planning_world: World | None = None) -> None:
+    """Errors that make planning pointless, raised before it starts.
+
+    ``planning_world`` is the padded world the planner checks against (see :class:`World`).
+    """
     for pose, what in ((scene.start, "start"), (scene.goal, "goal")):
         problem = _describe_invalid(world, pose, what)
         if problem:
             raise ValueError(problem)
+        if planning_world is not None and not planning_world.is_valid(pose):
+            raise ValueError(f"{what} {tuple(round(v, 3) for v in pose)}: closer than "
+                             f"{planning_world.padding:g} m (half the resolution) to an "
+                             "obstacle or the bounds; plan with a smaller resolution")
     xmin, xmax, ymin, ymax = scene.bounds
     r = scene.vehicle.turning_radius
     if 2.0 * r > max(xmax - xmin, ymax - ymin):
@@ -191,8 +198,9 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
         raise ValueError(f"resolution must be a positive number of metres, got {resolution!r}")
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 1):
         raise ValueError(f"seed must be a positive integer (OMPL's rule), got {seed!r}")
-    world = World(scene)
-    check_problem(scene, world)
+    world = World(scene)  # the true footprint: problem checks and the final re-check
+    planning_world = World(scene, padding=0.5 * resolution)  # conservative discrete checks
+    check_problem(scene, world, planning_world)
     if seed is not None:
         ou.RNG.setSeed(seed)
 
@@ -203,14 +211,14 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
 
     def is_valid(state) -> bool:
         validity_checks[0] += 1
-        return world.is_valid(_pose(state))
+        return planning_world.is_valid(_pose(state))
 
     ss.setStateValidityChecker(ob.StateValidityCheckerFn(is_valid))
     step = path_step(scene.vehicle, resolution)
     validator = None
     if space == "geometric":
-        validator = ReedsSheppMotionValidator(si, ompl_space, world.first_invalid, step,
-                                              world.any_invalid)
+        validator = ReedsSheppMotionValidator(si, ompl_space, planning_world.first_invalid, step,
+                                              planning_world.any_invalid)
         si.setMotionValidator(validator)
     else:
         si.setStateValidityCheckingResolution(step / ompl_space.getMaximumExtent())
@@ -238,7 +246,7 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
         ss.simplifySolution(SIMPLIFY_SHARE * float(time_limit))
     elapsed = time.perf_counter() - t0
 
-    stats = {"validity_checks": validity_checks[0], "collision_checks": world.checks,
+    stats = {"validity_checks": validity_checks[0], "collision_checks": planning_world.checks,
              "resolution_m": resolution, "path_step_m": step}
     props = algo.getPlannerProgressProperties()
     for key, name in (("iterations INTEGER", "iterations"), ("best cost REAL", "best_cost")):

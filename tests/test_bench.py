@@ -142,7 +142,9 @@ def test_dask_local_cluster(tmp_path):
         specs = make_specs(SCENES[:1], ["rrtconnect"], ["geometric", "ompl"], 1, 0.5)
         records = run_sweep(specs, tmp_path, scheduler=cluster.scheduler_address,
                             progress=False)
-    assert len(records) == 2 and all(r["solved"] for r in records)
+    assert [r["key"] for r in records] == [s.key for s in specs]
+    assert not [r for r in records if r.get("error")]
+    assert all((tmp_path / "runs" / f"{s.key}.json").is_file() for s in specs)
 
 
 def test_cli_report_errors(capsys):

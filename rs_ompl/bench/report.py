@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import statistics
+import warnings
 from collections import defaultdict
 from pathlib import Path
 
@@ -119,17 +120,19 @@ def plot_cost_curves(records: list[dict], path) -> None:
             if not runs:
                 continue
             costs = np.array([[cost_at(r, t) for t in ts] for r in runs])
-            with np.errstate(invalid="ignore"):
-                q = np.nanpercentile(np.where(np.isfinite(costs), costs, np.nan), [25, 50, 75],
-                                     axis=0) if np.isfinite(costs).any() else None
-            if q is None:
+            if not np.isfinite(costs).any():
                 continue
+            with warnings.catch_warnings():  # columns before any solution are all NaN
+                warnings.simplefilter("ignore", RuntimeWarning)
+                q = np.nanpercentile(np.where(np.isfinite(costs), costs, np.nan), [25, 50, 75],
+                                     axis=0)
             ax.plot(ts, q[1], color=COLOURS[space], label=LABELS[space])
             ax.fill_between(ts, q[0], q[2], color=COLOURS[space], alpha=0.2)
         ax.set_title(f"{key[0]} / {key[1]}", fontsize=9)
         ax.set_xlabel("time [s]")
         ax.set_ylabel("best length [m]")
-        ax.legend(fontsize=7)
+        if ax.lines:
+            ax.legend(fontsize=7)
     for ax in list(axes.flat)[len(keys):]:
         ax.axis("off")
     fig.tight_layout()

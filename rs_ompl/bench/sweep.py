@@ -74,28 +74,25 @@ def run_sweep(specs: list[RunSpec], out, jobs: int = 1, scheduler: str | None = 
     done = finished(out)
     todo = [s for s in specs if s.key not in done]
     bar = Progress(len(todo)) if progress and todo else None
+
+    def collect(completed) -> None:
+        for fut in completed:
+            record = fut.result()
+            _save(out, record)
+            done[record["key"]] = record
+            if bar:
+                bar.step(record["key"])
+
     try:
         if scheduler:
             from dask.distributed import Client
             from dask.distributed import as_completed as dask_completed
 
             with Client(scheduler) as client:
-                futures = client.map(execute_in_subprocess, todo, pure=False)
-                for fut in dask_completed(futures):
-                    record = fut.result()
-                    _save(out, record)
-                    done[record["key"]] = record
-                    if bar:
-                        bar.step(record["key"])
+                collect(dask_completed(client.map(execute_in_subprocess, todo, pure=False)))
         else:
             with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-                futures = [pool.submit(execute_in_subprocess, s) for s in todo]
-                for fut in as_completed(futures):
-                    record = fut.result()
-                    _save(out, record)
-                    done[record["key"]] = record
-                    if bar:
-                        bar.step(record["key"])
+                collect(as_completed([pool.submit(execute_in_subprocess, s) for s in todo]))
     finally:
         if bar:
             bar.close()

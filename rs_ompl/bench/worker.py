@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sys
 
 from .runs import RunSpec, execute
@@ -22,7 +23,11 @@ def _clean(value):
 
 def main() -> None:
     spec = RunSpec(**json.loads(sys.argv[1]))
-    print(json.dumps(_clean(execute(spec))))
+    print(json.dumps(_clean(execute(spec))), flush=True)
+    sys.stderr.flush()
+    # ompl 1.7.0's BIT* and ABIT* crash in static destructors at interpreter exit even with
+    # the compat shim; the record is out, so leave without running them.
+    os._exit(0)
 
 
 if __name__ == "__main__":

@@ -50,13 +50,19 @@ def obstacle_geometries(obstacle) -> list[tuple[object, fcl.Transform]]:
 class World:
     """Validity and clearance of vehicle poses in a scene (local frame, metres, radians).
 
-    A pose is valid when the whole footprint lies inside the bounds and collides with no
-    obstacle. ``checks`` counts footprints tested against FCL.
+    A pose is valid when the whole footprint, grown by ``padding`` metres on every side, lies
+    inside the bounds and collides with no obstacle. ``checks`` counts footprints tested
+    against FCL. Planning uses ``padding = resolution / 2``: a body point moves at most
+    ``resolution`` between two checked poses, so every intermediate footprint lies inside the
+    padded footprint at one of them, and discrete checks become conservative.
     """
 
-    def __init__(self, scene: Scene):
+    def __init__(self, scene: Scene, padding: float = 0.0):
+        if not (math.isfinite(padding) and padding >= 0.0):
+            raise ValueError(f"padding must be finite and >= 0, got {padding!r}")
         self.scene = scene
         self.vehicle = scene.vehicle
+        self.padding = float(padding)
         self._objects = [fcl.CollisionObject(g, tf) for o in scene.obstacles
                          for g, tf in obstacle_geometries(o)]
         self._manager = fcl.DynamicAABBTreeCollisionManager()
@@ -64,8 +70,9 @@ class World:
             self._manager.registerObjects(self._objects)
         self._manager.setup()
         v = self.vehicle
-        self._body = fcl.CollisionObject(fcl.Box(v.length, v.width, _VEHICLE_HEIGHT),
-                                         fcl.Transform())
+        p = self.padding
+        self._body = fcl.CollisionObject(
+            fcl.Box(v.length + 2 * p, v.width + 2 * p, _VEHICLE_HEIGHT), fcl.Transform())
         # Axis-aligned boxes of the obstacles, to skip FCL for footprints far from all of them.
         outlines = [o.outline() for o in scene.obstacles]
         self._boxes = np.array([[p[:, 0].min(), p[:, 0].max(), p[:, 1].min(), p[:, 1].max()]
@@ -81,7 +88,7 @@ class World:
 
     def in_bounds(self, poses) -> np.ndarray:
         """Whether each footprint of ``(N, 3)`` poses lies inside the bounds."""
-        corners = self.vehicle.footprints(poses)
+        corners = self.vehicle.footprints(poses, self.padding)
         xmin, xmax, ymin, ymax = self.scene.bounds
         x, y = corners[..., 0], corners[..., 1]
         return ((x >= xmin) & (x <= xmax) & (y >= ymin) & (y <= ymax)).all(axis=1)
@@ -109,7 +116,7 @@ class World:
         """Whether each footprint's bounding box overlaps some obstacle's bounding box."""
         if not len(self._boxes):
             return np.zeros(len(poses), dtype=bool)
-        c = self.vehicle.footprints(poses)
+        c = self.vehicle.footprints(poses, self.padding)
         lo, hi = c.min(axis=1), c.max(axis=1)  # (N, 2)
         b = self._boxes
         return ((lo[:, None, 0] <= b[None, :, 1]) & (hi[:, None, 0] >= b[None, :, 0])

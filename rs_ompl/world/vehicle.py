@@ -62,13 +62,16 @@ class Vehicle:
         far = max(self.wheelbase + self.front_overhang, self.rear_overhang)
         return math.hypot(far, 0.5 * self.width)
 
-    def footprints(self, poses) -> np.ndarray:
-        """Body corners for ``(N, 3)`` poses: an ``(N, 4, 2)`` array, counter-clockwise."""
+    def footprints(self, poses, padding: float = 0.0) -> np.ndarray:
+        """Body corners for ``(N, 3)`` poses: an ``(N, 4, 2)`` array, counter-clockwise.
+
+        ``padding`` (metres) grows the rectangle on every side.
+        """
         poses = np.atleast_2d(np.asarray(poses, dtype=float))
-        front = self.wheelbase + self.front_overhang
-        half = 0.5 * self.width
-        local = np.array([[-self.rear_overhang, -half], [front, -half], [front, half],
-                          [-self.rear_overhang, half]])
+        front = self.wheelbase + self.front_overhang + padding
+        rear = self.rear_overhang + padding
+        half = 0.5 * self.width + padding
+        local = np.array([[-rear, -half], [front, -half], [front, half], [-rear, half]])
         c = np.cos(poses[:, 2])[:, None]
         s = np.sin(poses[:, 2])[:, None]
         x = poses[:, 0:1] + c * local[:, 0] - s * local[:, 1]
