@@ -1,5 +1,6 @@
 """The benchmark suite end to end: tiny sweep, OMPL log, Planner Arena database, plots, Dask."""
 
+import json
 import math
 import sqlite3
 from pathlib import Path
@@ -131,6 +132,10 @@ def test_log_database_and_report(sweep):
     md = write_report(out, speed_json=ROOT / "benchmarks" / "results" / "solver_speed.json")
     text = md.read_text()
     assert "three-point-turn" in text and "geometric" in text and "ompl" in text
+    assert "## Per scene family" in text and "## Targets" in text and "## Solver" in text
+    summary = json.loads((out / "summary.json").read_text())
+    assert {r["family"] for r in summary["families"]} == {"bundled"}
+    assert len(summary["targets"]) == 4  # 2 scenes x 2 planners
     for png in ("success.png", "cost_vs_time.png", "first_solution.png"):
         assert (out / png).stat().st_size > 5000
 

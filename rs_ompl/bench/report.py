@@ -4,75 +4,27 @@ from __future__ import annotations
 
 import json
 import math
-import statistics
 import warnings
 from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
 
+from .tables import (
+    LENGTH_TOLERANCE,
+    cost_at,
+    family_rows,
+    json_safe,
+    load_records,
+    markdown,
+    missed_targets,
+    scene_name,
+    summary_rows,
+    target_rows,
+)
+
 COLOURS = {"geometric": "tab:blue", "ompl": "tab:orange"}
 LABELS = {"geometric": "rs_ompl (ours)", "ompl": "OMPL ReedsSheppStateSpace"}
-
-
-def load_records(results) -> list[dict]:
-    """Records from a sweep folder (its ``runs/``) or a ``results.json`` file."""
-    results = Path(results)
-    if results.is_dir():
-        from .sweep import finished
-
-        return list(finished(results).values())
-    return json.loads(results.read_text())
-
-
-def _median(values):
-    values = [v for v in values if v is not None and math.isfinite(v)]
-    return statistics.median(values) if values else math.nan
-
-
-def cost_at(record: dict, t: float) -> float:
-    """Best cost of a run at time ``t`` (s) from its anytime curve; inf before a solution."""
-    best = math.inf
-    for time_s, cost, _ in record.get("progress") or []:
-        if time_s > t:
-            break
-        if cost is not None and math.isfinite(cost):
-            best = cost
-    return best
-
-
-def summary_rows(records: list[dict], at=(1.0, 5.0)) -> list[dict]:
-    groups = defaultdict(list)
-    for r in records:
-        groups[(r.get("scene_name", "?"), r["planner"], r["space"])].append(r)
-    rows = []
-    for (scene, planner, space), runs in sorted(groups.items()):
-        row = {"scene": scene, "planner": planner, "space": space, "runs": len(runs),
-               "solved": sum(1 for r in runs if r.get("solved")),
-               "median_first_solution_s": _median([r.get("first_solution_time") for r in runs]),
-               "median_length": _median([r.get("length") for r in runs if r.get("solved")]),
-               "median_vertices": _median([r.get("vertices") for r in runs])}
-        for t in at:
-            costs = [cost_at(r, t) for r in runs]
-            row[f"solved_at_{t:g}s"] = sum(1 for c in costs if math.isfinite(c))
-            row[f"median_cost_at_{t:g}s"] = _median([c for c in costs if math.isfinite(c)])
-        rows.append(row)
-    return rows
-
-
-def _fmt(v) -> str:
-    if isinstance(v, float):
-        return "-" if math.isnan(v) else f"{v:.2f}"
-    return str(v)
-
-
-def markdown(rows: list[dict]) -> str:
-    if not rows:
-        return "No runs.\n"
-    keys = list(rows[0])
-    out = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
-    out += ["| " + " | ".join(_fmt(r[k]) for k in keys) + " |" for r in rows]
-    return "\n".join(out) + "\n"
 
 
 def _plt():
@@ -105,7 +57,7 @@ def plot_cost_curves(records: list[dict], path) -> None:
     groups = defaultdict(list)
     for r in records:
         if r.get("progress"):
-            groups[(r.get("scene_name", "?"), r["planner"])].append(r)
+            groups[(scene_name(r), r["planner"])].append(r)
     keys = sorted(groups)
     if not keys:
         return
@@ -142,11 +94,11 @@ def plot_cost_curves(records: list[dict], path) -> None:
 
 def plot_first_solution(records: list[dict], path) -> None:
     plt = _plt()
-    keys = sorted({(r.get("scene_name", "?"), r["planner"]) for r in records})
+    keys = sorted({(scene_name(r), r["planner"]) for r in records})
     fig, ax = plt.subplots(figsize=(max(6, 0.7 * len(keys)), 4))
     for i, space in enumerate(("geometric", "ompl")):
         data = [[r["first_solution_time"] for r in records
-                 if (r.get("scene_name", "?"), r["planner"]) == k and r["space"] == space
+                 if (scene_name(r), r["planner"]) == k and r["space"] == space
                  and r.get("first_solution_time") is not None] for k in keys]
         pos = np.arange(len(keys)) + (i - 0.5) * 0.35
         parts = ax.boxplot([d if d else [math.nan] for d in data], positions=pos, widths=0.3,
@@ -183,22 +135,45 @@ def plot_solver_speed(speed_json, path) -> bool:
     return True
 
 
+def solver_speed_markdown(speed_json) -> str:
+    """A table of ``benchmarks/solver_speed.py`` output: time per query and ratio to OMPL's."""
+    data = json.loads(Path(speed_json).read_text())
+    rows = [{"query": name, "us_per_query": sec * 1e6, "ratio_to_ompl": data["ratio_to_ompl"][name]}
+            for name, sec in data["seconds_per_query"].items()]
+    return (markdown(rows) + f"\nCandidate types solved per query: mean "
+            f"{data['candidates_mean']:.2f}, max {data['candidates_max']} (of 48 words).\n")
+
+
 def write_report(results, out=None, speed_json="benchmarks/results/solver_speed.json") -> Path:
-    """PNGs and ``summary.md`` for a sweep; returns the Markdown file."""
+    """PNGs, ``summary.md`` and ``summary.json`` for a sweep; returns the Markdown file."""
     records = load_records(results)
     out = Path(out or (Path(results) if Path(results).is_dir() else Path(results).parent))
     out.mkdir(parents=True, exist_ok=True)
-    rows = summary_rows(records)
+    rows, families, targets = summary_rows(records), family_rows(records), target_rows(records)
+    missed = missed_targets(targets)
     plot_success(rows, out / "success.png")
     plot_cost_curves(records, out / "cost_vs_time.png")
     plot_first_solution(records, out / "first_solution.png")
     has_speed = plot_solver_speed(speed_json, out / "solver_speed.png")
     text = ["# rs_ompl benchmark report", "",
             f"{len(records)} runs. Ours: `geometric`; OMPL's `ReedsSheppStateSpace`: `ompl`.", "",
-            markdown(rows), "", "![success](success.png)", "",
+            "## Per scene family", "",
+            "Success rates at 1 s and 5 s; `length_ratio` is the geometric mean over the "
+            "family's scenes of our median best length over OMPL's at that time "
+            "(below 1: ours shorter).", "", markdown(families),
+            "## Targets", "",
+            "Throughput: RRT* vertices per second ours / OMPL's (>= 1, bundled scenes); "
+            f"quality: median final length ours / OMPL's (<= {1 + LENGTH_TOLERANCE:g}); "
+            "success: solved runs ours >= OMPL's.", "", markdown(targets),
+            ("Missed:\n\n" + "\n".join(f"* {m}" for m in missed) + "\n") if missed
+            else "All targets met.\n",
+            "## Per scene", "", markdown(rows), "![success](success.png)", "",
             "![cost vs time](cost_vs_time.png)", "", "![first solution](first_solution.png)"]
     if has_speed:
-        text += ["", "![solver speed](solver_speed.png)"]
+        text += ["", "## Solver", "", solver_speed_markdown(speed_json),
+                 "![solver speed](solver_speed.png)"]
     md = out / "summary.md"
     md.write_text("\n".join(text) + "\n")
+    (out / "summary.json").write_text(json.dumps(json_safe(
+        {"families": families, "targets": targets, "missed": missed, "scenes": rows}), indent=1))
     return md

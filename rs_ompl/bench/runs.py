@@ -23,10 +23,15 @@ class RunSpec:
     resolution: float = 0.1
 
     @property
+    def scene_stem(self) -> str:
+        """The scene file's name without folder and suffix."""
+        return self.scene.replace("\\", "/").rsplit("/", 1)[-1].rsplit(".", 1)[0]
+
+    @property
     def key(self) -> str:
         """A file-name-safe identity of the run (used to resume sweeps)."""
-        name = self.scene.replace("\\", "/").rsplit("/", 1)[-1].rsplit(".", 1)[0]
-        return f"{name}__{self.planner}__{self.space}__t{self.time_limit:g}__s{self.seed}"
+        return (f"{self.scene_stem}__{self.planner}__{self.space}"
+                f"__t{self.time_limit:g}__s{self.seed}")
 
 
 def execute(spec: RunSpec) -> dict:
@@ -65,6 +70,7 @@ def execute_in_subprocess(spec: RunSpec) -> dict:
     lines = proc.stdout.strip().splitlines()
     if proc.returncode != 0 or not lines:
         tail = (proc.stderr.strip().splitlines() or [f"exit status {proc.returncode}"])[-1]
-        return {**asdict(spec), "key": spec.key, "solved": False, "exact": False,
-                "error": tail, "length": None, "time": math.nan, "progress": []}
+        return {**asdict(spec), "key": spec.key, "scene_name": spec.scene_stem,
+                "solved": False, "exact": False, "error": tail, "length": None,
+                "time": math.nan, "progress": []}
     return json.loads(lines[-1])

@@ -1,0 +1,198 @@
+"""Summary tables of a sweep: per scene, per scene family, and the targets ours vs OMPL's.
+
+A record is what :func:`rs_ompl.bench.runs.execute` returns (one run). Spaces are
+``geometric`` (ours) and ``ompl`` (OMPL's ``ReedsSheppStateSpace``).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import statistics
+from collections import defaultdict
+from pathlib import Path
+
+OURS, THEIRS = "geometric", "ompl"
+LENGTH_TOLERANCE = 0.01  # quality target: our median length at most 1 % above OMPL's
+
+
+def load_records(results) -> list[dict]:
+    """Records from a sweep folder (its ``runs/``) or a ``results.json`` file."""
+    results = Path(results)
+    if results.is_dir():
+        from .sweep import finished
+
+        return list(finished(results).values())
+    return json.loads(results.read_text())
+
+
+def median(values) -> float:
+    """Median of the finite values; NaN when there are none."""
+    values = [v for v in values if v is not None and math.isfinite(v)]
+    return statistics.median(values) if values else math.nan
+
+
+def scene_name(record: dict) -> str:
+    return record.get("scene_name") or record["key"].split("__")[0]
+
+
+def scene_family(record: dict) -> str:
+    """``tpcap`` for the competition's CSV cases, ``bundled`` for JSON scenes."""
+    return "tpcap" if str(record["scene"]).lower().endswith(".csv") else "bundled"
+
+
+def cost_at(record: dict, t: float) -> float:
+    """Best cost of a run at time ``t`` (s) from its anytime curve; inf before a solution."""
+    best = math.inf
+    for time_s, cost, _ in record.get("progress") or []:
+        if time_s > t:
+            break
+        if cost is not None and math.isfinite(cost):
+            best = cost
+    return best
+
+
+def vertices_per_second(record: dict) -> float:
+    time_s, vertices = record.get("time"), record.get("vertices")
+    if not vertices or not time_s or not math.isfinite(time_s) or time_s <= 0:
+        return math.nan
+    return vertices / time_s
+
+
+def _group(records, key) -> dict:
+    groups = defaultdict(list)
+    for r in records:
+        groups[key(r)].append(r)
+    return dict(sorted(groups.items()))
+
+
+def summary_rows(records: list[dict], at=(1.0, 5.0)) -> list[dict]:
+    """One row per scene, planner and space."""
+    rows = []
+    for (scene, planner, space), runs in _group(
+            records, lambda r: (scene_name(r), r["planner"], r["space"])).items():
+        row = {"scene": scene, "planner": planner, "space": space, "runs": len(runs),
+               "solved": sum(1 for r in runs if r.get("solved")),
+               "median_first_solution_s": median([r.get("first_solution_time") for r in runs]),
+               "median_length": median([r.get("length") for r in runs if r.get("solved")]),
+               "median_vertices": median([r.get("vertices") for r in runs])}
+        for t in at:
+            costs = [cost_at(r, t) for r in runs]
+            row[f"solved_at_{t:g}s"] = sum(1 for c in costs if math.isfinite(c))
+            row[f"median_cost_at_{t:g}s"] = median(costs)
+        rows.append(row)
+    return rows
+
+
+def _length_ratio(runs: list[dict], t: float) -> float:
+    """Our median best cost at ``t`` over OMPL's, for runs of one scene and planner."""
+    ours = median([cost_at(r, t) for r in runs if r["space"] == OURS])
+    theirs = median([cost_at(r, t) for r in runs if r["space"] == THEIRS])
+    return ours / theirs if math.isfinite(ours) and math.isfinite(theirs) else math.nan
+
+
+def _geometric_mean(values) -> float:
+    values = [v for v in values if math.isfinite(v) and v > 0]
+    return math.exp(sum(map(math.log, values)) / len(values)) if values else math.nan
+
+
+def family_rows(records: list[dict], at=(1.0, 5.0)) -> list[dict]:
+    """One row per scene family and planner: success rates and medians, ours vs OMPL's.
+
+    Lengths of different scenes do not pool, so the length column is the geometric mean over
+    the family's scenes of (our median best length at t) / (OMPL's), over scenes both solved.
+    """
+    rows = []
+    for (family, planner), runs in _group(
+            records, lambda r: (scene_family(r), r["planner"])).items():
+        by_scene = _group(runs, scene_name)
+        row = {"family": family, "planner": planner, "scenes": len(by_scene)}
+        for space, label in ((OURS, "ours"), (THEIRS, "ompl")):
+            mine = [r for r in runs if r["space"] == space]
+            for t in at:
+                solved = sum(1 for r in mine if math.isfinite(cost_at(r, t)))
+                row[f"{label}_solved_{t:g}s_%"] = 100.0 * solved / len(mine) if mine \
+                    else math.nan
+            row[f"{label}_median_first_s"] = median([r.get("first_solution_time")
+                                                      for r in mine])
+        for t in at:
+            ratios = [_length_ratio(scene_runs, t) for scene_runs in by_scene.values()]
+            row[f"length_ratio_{t:g}s"] = _geometric_mean(ratios)
+            row[f"compared_{t:g}s"] = sum(1 for v in ratios if math.isfinite(v))
+        rows.append(row)
+    return rows
+
+
+def target_rows(records: list[dict]) -> list[dict]:
+    """The targets, per scene and planner, each with its ratio and whether it is met.
+
+    * throughput (RRT*, bundled scenes): our vertices per second / OMPL's >= 1;
+    * quality: our median final length / OMPL's <= 1.01 (both medians over solved runs);
+    * success: our solved runs >= OMPL's.
+    """
+    rows = []
+    for (scene, planner), runs in _group(records, lambda r: (scene_name(r), r["planner"])).items():
+        ours = [r for r in runs if r["space"] == OURS]
+        theirs = [r for r in runs if r["space"] == THEIRS]
+        if not ours or not theirs:
+            continue
+        vps = (median(map(vertices_per_second, ours)) / median(map(vertices_per_second, theirs))
+               if planner == "rrtstar" and scene_family(runs[0]) == "bundled" else math.nan)
+        length = (median([r.get("length") for r in ours if r.get("solved")])
+                  / median([r.get("length") for r in theirs if r.get("solved")]))
+        solved = (sum(1 for r in ours if r.get("solved")),
+                  sum(1 for r in theirs if r.get("solved")))
+        rows.append({
+            "scene": scene, "planner": planner,
+            "vertices_per_s_ratio": vps,
+            "throughput_met": "-" if math.isnan(vps) else ("yes" if vps >= 1.0 else "no"),
+            "length_ratio": length,
+            "quality_met": "-" if math.isnan(length)
+            else ("yes" if length <= 1.0 + LENGTH_TOLERANCE else "no"),
+            "solved_ours": solved[0], "solved_ompl": solved[1],
+            "success_met": "yes" if solved[0] >= solved[1] else "no",
+        })
+    return rows
+
+
+def missed_targets(rows: list[dict]) -> list[str]:
+    """One sentence per missed target, saying by how much."""
+    out = []
+    for r in rows:
+        where = f"{r['scene']} / {r['planner']}"
+        if r["throughput_met"] == "no":
+            out.append(f"{where}: vertices per second {r['vertices_per_s_ratio']:.2f}x OMPL's "
+                       f"({100 * (1 - r['vertices_per_s_ratio']):.0f} % short)")
+        if r["quality_met"] == "no":
+            out.append(f"{where}: median length {100 * (r['length_ratio'] - 1):.1f} % above "
+                       "OMPL's")
+        if r["success_met"] == "no":
+            out.append(f"{where}: solved {r['solved_ours']} against OMPL's {r['solved_ompl']}")
+    return out
+
+
+def json_safe(value):
+    """``value`` with NaN and infinities replaced by None (strict JSON has neither)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, (list, tuple)):
+        return [json_safe(v) for v in value]
+    if isinstance(value, dict):
+        return {k: json_safe(v) for k, v in value.items()}
+    return value
+
+
+def _fmt(v) -> str:
+    if isinstance(v, float):
+        return "-" if math.isnan(v) else f"{v:.2f}"
+    return str(v)
+
+
+def markdown(rows: list[dict]) -> str:
+    """A GitHub Markdown table of ``rows`` (dicts with the same keys)."""
+    if not rows:
+        return "No runs.\n"
+    keys = list(rows[0])
+    out = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
+    out += ["| " + " | ".join(_fmt(r[k]) for k in keys) + " |" for r in rows]
+    return "\n".join(out) + "\n"
