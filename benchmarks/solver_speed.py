@@ -4,9 +4,11 @@
 
 Times per query: ``rs_ompl.distance`` and ``rs_ompl.shortest_path`` called from Python,
 ``rs_ompl.distances`` per pair on a batch, the exhaustive 48-word reference (numpy batch), OMPL's
-``ReedsSheppStateSpace.distance`` on prebuilt states, and rsplan when installed. Reports ratios
-to OMPL, the numba cold start, and the number of Table III candidate types evaluated per query.
-Prints a table and writes JSON.
+``ReedsSheppStateSpace.distance`` on prebuilt states, and rsplan when installed; then, in the
+same implementation (both interpreted by CPython with numba's JIT off, one query per call), the
+geometric solver against the exhaustive reference. Reports ratios to OMPL, the numba cold
+start, and the number of Table III candidate types evaluated per query. Prints a table and
+writes JSON.
 """
 
 from __future__ import annotations
@@ -53,7 +55,49 @@ def cold_start(cache_dir: str | None) -> float:
     return float(out.stdout.strip())
 
 
+INTERPRETED = "interpreted"  # row-name prefix of the same-implementation comparison
+
+
+def interpreted_rows(pairs: int, seed: int) -> dict[str, float]:
+    """Geometric solver against the exhaustive reference in the same implementation.
+
+    A fresh interpreter with ``NUMBA_DISABLE_JIT=1`` runs the geometric kernel as plain Python;
+    both solvers then answer one query per call, interpreted by CPython (the reference on
+    one-pair arrays). Seconds per query, by row name.
+    """
+    env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
+    out = subprocess.run([sys.executable, __file__, "--interpreted-child", str(pairs),
+                          "--seed", str(seed)], env=env, capture_output=True, text=True,
+                         check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def _interpreted_child(pairs: int, seed: int) -> None:
+    from rs_ompl.rs import geometric
+
+    rng = np.random.default_rng(seed)
+    s = np.column_stack([rng.uniform(-10, 10, (pairs, 2)), rng.uniform(-math.pi, math.pi, pairs)])
+    g = np.column_stack([rng.uniform(-10, 10, (pairs, 2)), rng.uniform(-math.pi, math.pi, pairs)])
+    sl, gl = s.tolist(), g.tolist()
+    ref_n = max(1, pairs // 10)  # the reference is ~400x slower per single query
+
+    def ours():
+        for a, b in zip(sl, gl, strict=True):
+            geometric.distance_one(*a, *b, 1.0)
+
+    def reference():
+        for i in range(ref_n):
+            exhaustive.lengths(s[i:i + 1], g[i:i + 1], 1.0)
+
+    print(json.dumps({
+        f"{INTERPRETED}: geometric, pure Python (per call)": best_of(ours, 3) / pairs,
+        f"{INTERPRETED}: exhaustive reference (per call)": best_of(reference, 3) / ref_n}))
+
+
 def main() -> None:
+    if len(sys.argv) > 2 and sys.argv[1] == "--interpreted-child":
+        _interpreted_child(int(sys.argv[2]), int(sys.argv[4]))
+        return
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--calls", type=int, default=20_000)
     ap.add_argument("--batch", type=int, default=100_000)
@@ -112,6 +156,8 @@ def main() -> None:
     except ImportError:
         pass
 
+    rows.update(interpreted_rows(2000, args.seed))
+
     ours = np.array([d(s, g) for s, g in zip(sl, gl, strict=True)])
     theirs = np.array([dist(a, b) for a, b in zip(sa, sb, strict=True)])
     agree = float(np.max(np.abs(ours - theirs) / np.maximum(1.0, theirs)))
@@ -122,9 +168,12 @@ def main() -> None:
     cold_cached = cold_start(None)
 
     base = rows["ompl ReedsSheppStateSpace.distance (per call)"]
-    print(f"{'method':<52} {'us/query':>10} {'x OMPL':>8}")
+    print(f"{'method':<60} {'us/query':>10} {'x OMPL':>8}")
     for name, t in rows.items():
-        print(f"{name:<52} {t * 1e6:>10.3f} {t / base:>8.3f}")
+        print(f"{name:<60} {t * 1e6:>10.3f} {t / base:>8.3f}")
+    same = [t for name, t in rows.items() if name.startswith(INTERPRETED)]
+    print(f"same implementation (interpreted, one query per call): geometric "
+          f"{same[1] / same[0]:.0f}x faster than the exhaustive reference")
     print(f"candidate types per query: mean {counts.mean():.2f}, max {counts.max()} "
           f"(exhaustive reference: 48 words)")
     print(f"max relative difference to OMPL on these pairs: {agree:.2e}")
@@ -138,6 +187,7 @@ def main() -> None:
         "ratio_to_ompl": {k: v / base for k, v in rows.items()},
         "candidates_mean": float(counts.mean()), "candidates_max": int(counts.max()),
         "max_rel_diff_to_ompl": agree,
+        "interpreted_speedup_over_exhaustive": same[1] / same[0],
         "cold_start_cached_s": cold_cached, "cold_start_compile_s": cold_compile,
     }
     os.makedirs(os.path.dirname(args.json) or ".", exist_ok=True)

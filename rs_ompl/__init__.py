@@ -13,9 +13,17 @@ from .rs import (
 
 __version__ = "0.1.0"
 
-_LAZY = {  # the OMPL adapter loads ompl only when first asked for
+_LAZY = {  # the OMPL adapter, world and facade load ompl and fcl only when first asked for
     "GeometricReedsSheppStateSpace": "rs_ompl.ompl_plugin.state_space",
     "ReedsSheppMotionValidator": "rs_ompl.ompl_plugin.motion_validator",
+    "PlanResult": "rs_ompl.planning",
+    "Scene": "rs_ompl.world.scene",
+    "SceneError": "rs_ompl.world.scene",
+    "Vehicle": "rs_ompl.world.vehicle",
+    "World": "rs_ompl.world.collision",
+    "load_scene": "rs_ompl.world.scene",
+    "load_tpcap": "rs_ompl.world.scene",
+    "plan": "rs_ompl.planning",
 }
 
 
@@ -27,15 +35,23 @@ def __getattr__(name: str):
     raise AttributeError(f"module 'rs_ompl' has no attribute {name!r}")
 
 
-__all__ = [  # the math layer's names (rs_ompl.rs.__all__) and the lazy OMPL adapter
+__all__ = [  # the math layer's names (rs_ompl.rs.__all__) and the lazy ones above
     "GeometricReedsSheppStateSpace",
     "Path",
+    "PlanResult",
     "ReedsSheppMotionValidator",
+    "Scene",
+    "SceneError",
     "Segment",
     "SolveStats",
+    "Vehicle",
+    "World",
     "distance",
     "distances",
+    "load_scene",
+    "load_tpcap",
     "normalize_angle",
+    "plan",
     "shortest_path",
     "solve_stats",
 ]

@@ -24,6 +24,7 @@ from .rs.solver import shortest_path
 from .world.collision import World
 from .world.scene import Scene, load_any
 
+GROW_FROM = ("auto", "start", "goal")
 SPACES = ("geometric", "ompl")
 # Simplification runs after planning for at most this fraction of the time limit.
 SIMPLIFY_SHARE = 0.1
@@ -167,10 +168,24 @@ def _pose(state) -> tuple[float, float, float]:
     return (state.getX(), state.getY(), state.getYaw())
 
 
+def tree_root(world: World, scene: Scene) -> str:
+    """``"goal"`` when the goal is the tighter end (less clearance than the start), else
+    ``"start"``.
+
+    Tree planners grow from their start and reach their goal by sampling it and steering
+    towards it from the nearest vertex. A goal in a tight spot (a bay, a gap at the kerb) is
+    reached only from the few vertices whose Reeds-Shepp curve into it is free, while a tree
+    grown from that spot leaves it easily and then reaches an open end from almost anywhere.
+    Reeds-Shepp paths reverse (the same curve, gears flipped, is a path from goal to start of
+    the same length), so planning from the tighter end and reversing loses nothing.
+    """
+    return "goal" if world.clearance(scene.goal) < world.clearance(scene.start) else "start"
+
+
 def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = "geometric",
          seed: int | None = None, simplify: bool = True,
          resolution: float = RESOLUTION, params: dict | None = None,
-         progress_interval: float | None = None) -> PlanResult:
+         progress_interval: float | None = None, grow_from: str = "auto") -> PlanResult:
     """Plan a path for ``scene`` (a :class:`Scene` or a scene/TPCAP file path).
 
     ``planner``: a key of :data:`PLANNERS`; ``time_limit``: seconds of planning (simplification
@@ -181,8 +196,9 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     (e.g. ``{"range": 4.0, "goal_bias": 0.1}``) over the defaults of :func:`planner_params`;
     ``progress_interval``: when given (seconds), ``stats["progress"]`` samples
     ``[time, best cost, iterations]`` during planning (the anytime curve) and
-    ``stats["first_solution_time"]`` records when the first exact solution appeared.
-    The objective is path length.
+    ``stats["first_solution_time"]`` records when the first exact solution appeared;
+    ``grow_from``: ``"start"``, ``"goal"`` or ``"auto"``, the end the planner starts from (see
+    :func:`tree_root`). The objective is path length.
     """
     if not isinstance(scene, Scene):
         scene = load_any(scene)
@@ -196,6 +212,8 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     if not (isinstance(resolution, (int, float)) and math.isfinite(resolution)
             and resolution > 0):
         raise ValueError(f"resolution must be a positive number of metres, got {resolution!r}")
+    if grow_from not in GROW_FROM:
+        raise ValueError(f"grow_from must be one of {GROW_FROM}, got {grow_from!r}")
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 1):
         raise ValueError(f"seed must be a positive integer (OMPL's rule), got {seed!r}")
     world = World(scene)  # the true footprint: problem checks and the final re-check
@@ -222,8 +240,9 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
         si.setMotionValidator(validator)
     else:
         si.setStateValidityCheckingResolution(step / ompl_space.getMaximumExtent())
-    start, goal = _state(ompl_space, scene.start), _state(ompl_space, scene.goal)
-    ss.setStartAndGoalStates(start, goal)
+    root = tree_root(world, scene) if grow_from == "auto" else grow_from
+    ends = (scene.start, scene.goal) if root == "start" else (scene.goal, scene.start)
+    ss.setStartAndGoalStates(*(_state(ompl_space, pose) for pose in ends))
     ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
     algo = getattr(og, PLANNERS[planner])(si)
     chosen = {**planner_params(scene), **(params or {})}
@@ -247,7 +266,7 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     elapsed = time.perf_counter() - t0
 
     stats = {"validity_checks": validity_checks[0], "collision_checks": planning_world.checks,
-             "resolution_m": resolution, "path_step_m": step}
+             "resolution_m": resolution, "path_step_m": step, "grown_from": root}
     props = algo.getPlannerProgressProperties()
     for key, name in (("iterations INTEGER", "iterations"), ("best cost REAL", "best_cost")):
         if key in props:
@@ -276,7 +295,9 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
         return _replace(empty, reason=f"{reason} within {time_limit} s")
     path = ss.getSolutionPath()
     local = [_pose(path.getState(i)) for i in range(path.getStateCount())]
-    local[-1] = scene.goal  # the goal state itself (an exact solution ends there)
+    if root == "goal":  # a Reeds-Shepp path driven backwards is a path: reverse the list
+        local.reverse()
+    local[0], local[-1] = scene.start, scene.goal  # the end states themselves, exactly
     edges = [shortest_path(local[i], local[i + 1], r) for i in range(len(local) - 1)]
     problem = _recheck(world, edges, step / 4.0)
     if space == "ompl":

@@ -42,6 +42,28 @@ def test_three_point_turn_solved_exactly(space):
     assert data["solved"] and data["poses"][-1] == list(scene.goal)
 
 
+@pytest.mark.parametrize("grow_from", ["start", "goal"])
+def test_either_end_gives_a_path_from_start_to_goal(grow_from):
+    scene = load_scene(ROOT / "scenes" / "reverse-bay-parking.json")
+    result = plan(scene, "rrtconnect", 3.0, seed=4, grow_from=grow_from)
+    assert result.solved, result.reason
+    assert result.stats["grown_from"] == grow_from
+    assert tuple(result.states[0]) == scene.start and tuple(result.states[-1]) == scene.goal
+    poses = result.poses(0.05)
+    assert tuple(poses[0]) == scene.start and tuple(poses[-1]) == scene.goal
+    _independent_recheck(scene, result)
+
+
+def test_auto_grows_from_the_tighter_end():
+    from rs_ompl.planning import tree_root
+
+    # the bay is tighter than the aisle; the garage (start, backing out) than the street
+    bay = load_scene(ROOT / "scenes" / "reverse-bay-parking.json")
+    garage = load_scene(ROOT / "scenes" / "garage-entrance.json")
+    assert tree_root(World(bay), bay) == "goal"
+    assert tree_root(World(garage), garage) == "start"
+
+
 def test_far_from_origin_scene_reports_in_file_frame():
     far = {"name": "far", "bounds": {"xmin": 1e9 - 20, "xmax": 1e9 + 20, "ymin": -5e8 - 10,
                                      "ymax": -5e8 + 10},
@@ -87,7 +109,19 @@ def test_bad_problems_fail_before_planning(change, message):
 @pytest.mark.parametrize(("kwargs", "message"), [
     ({"planner": "astar"}, "planner"), ({"space": "se2"}, "space"),
     ({"time_limit": -1}, "time_limit"), ({"seed": 0}, "seed"), ({"resolution": 0}, "resolution"),
+    ({"grow_from": "middle"}, "grow_from"),
 ])
 def test_bad_arguments(kwargs, message):
     with pytest.raises(ValueError, match=message):
         plan(ROOT / "scenes" / "three-point-turn.json", **kwargs)
+
+
+def test_facade_names_at_top_level():
+    from rs_ompl.planning import PlanResult
+    from rs_ompl.world import load_tpcap
+
+    assert rs_ompl.plan is plan and rs_ompl.PlanResult is PlanResult
+    assert rs_ompl.load_scene is load_scene and rs_ompl.load_tpcap is load_tpcap
+    assert rs_ompl.World is World
+    with pytest.raises(AttributeError, match="no_such_name"):
+        rs_ompl.no_such_name  # noqa: B018
