@@ -71,7 +71,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     print(f"planning {scene.name} with {args.planner} on the {args.space} space for "
           f"{args.time} s ...", file=sys.stderr, flush=True)
     result = plan(scene, args.planner, args.time, args.space, args.seed, not args.no_simplify,
-                  args.resolution)
+                  args.resolution, grow_from=args.grow_from)
     print(f"scene:    {scene.name}")
     print(f"solved:   {result.solved} ({result.reason})")
     if result.solved:
@@ -124,6 +124,8 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--max-steer", type=float, default=0.75,
                    help="TPCAP only: maximum steering angle in radians")
     q.add_argument("--no-simplify", action="store_true")
+    q.add_argument("--grow-from", default="auto", choices=("auto", "start", "goal"),
+                   help="the end the tree grows from (auto: the one with less clearance)")
     q.add_argument("--plot", metavar="OUT.png")
     q.add_argument("--gif", metavar="OUT.gif")
     q.add_argument("--json", metavar="OUT.json")
