@@ -259,8 +259,7 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     status = ss.solve(ob.PlannerTerminationCondition(ob.PlannerTerminationConditionFn(monitor)))
     solved = bool(ss.haveSolutionPath())
     exact = bool(ss.haveExactSolutionPath())
-    if exact and monitor.first_solution is None:  # planners that stop at their first solution
-        monitor.first_solution = time.perf_counter() - t0
+    monitor.finish(time.perf_counter() - t0, ss.getSolutionPath().length() if exact else None)
     if solved and simplify and exact:
         ss.simplifySolution(SIMPLIFY_SHARE * float(time_limit))
     elapsed = time.perf_counter() - t0
@@ -338,19 +337,40 @@ class _Monitor:
         except (TypeError, ValueError):
             return math.nan
 
+    def best_cost(self) -> float:
+        """The planner's best cost so far (RRT* and kin: "best cost REAL", BIT* and ABIT*:
+        "best cost DOUBLE"), else the length of a solution already handed over; NaN when
+        neither is known (PRM* in ompl 1.7.0 reports its cost only after solving)."""
+        cost = self._property("best cost REAL")
+        if math.isnan(cost):
+            cost = self._property("best cost DOUBLE")
+        if math.isnan(cost) and self._pdef.hasExactSolution():
+            cost = self._pdef.getSolutionPath().length()
+        return cost
+
     def __call__(self) -> bool:
         t = time.perf_counter() - self._t0
-        if self.first_solution is None and (
-                math.isfinite(self._property("best cost REAL")) or self._pdef.hasExactSolution()):
+        cost = math.nan
+        if self.first_solution is None or (self._interval is not None and t >= self._next):
+            cost = self.best_cost()
+        if self.first_solution is None and math.isfinite(cost):
             # RRT* and kin report a finite best cost long before they hand the path over.
             self.first_solution = t
         if self._interval is not None and t >= self._next:
-            cost = self._property("best cost REAL")
-            if math.isnan(cost) and self._pdef.hasExactSolution():
-                cost = self._pdef.getSolutionPath().length()
             self.samples.append([t, cost, self._property("iterations INTEGER")])
             self._next += self._interval
         return t >= self._limit
+
+    def finish(self, elapsed: float, cost: float | None) -> None:
+        """After solving: a planner that stopped early stopped at its first solution; the
+        curve ends with the cost the planner handed over, at the end of its time budget."""
+        if cost is not None and self.first_solution is None and elapsed < 0.99 * self._limit:
+            self.first_solution = elapsed
+        if self._interval is not None:
+            last = self.samples[-1][0] if self.samples else 0.0
+            self.samples.append([max(last, min(elapsed, self._limit)),
+                                 math.inf if cost is None else cost,
+                                 self._property("iterations INTEGER")])
 
 
 def _replace(result: PlanResult, **changes) -> PlanResult:
