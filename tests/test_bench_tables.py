@@ -9,6 +9,7 @@ from rs_ompl.bench.tables import (
     cost_at,
     family_rows,
     json_safe,
+    median_ratio_interval,
     missed_targets,
     summary_rows,
     target_rows,
@@ -71,9 +72,19 @@ def test_targets_and_what_is_missed():
     assert case["success_met"] == "no"
     missed = missed_targets(list(rows.values()))
     assert sorted(missed) == ["Case1 / rrtstar: solved 0 against OMPL's 1",
-                              "bay / rrtstar: median length 5.0 % above OMPL's"]
+                              "bay / rrtstar: median length 5.0 % above OMPL's "
+                              "(95 % interval of the ratio 1.050-1.050)"]
 
 
 def test_json_safe_has_no_nan():
     text = json.dumps(json_safe({"a": [math.nan, 1.0, math.inf], "b": (2, -math.inf)}))
     assert json.loads(text) == {"a": [None, 1.0, None], "b": [2, None]}
+
+
+def test_median_ratio_interval():
+    same = [10.0, 11.0, 12.0, 13.0, 30.0]
+    low, high = median_ratio_interval(same, same)
+    assert low < 1.0 < high
+    assert median_ratio_interval([4.0, 4.0], [2.0, 2.0, 2.0]) == (2.0, 2.0)
+    assert all(math.isnan(v) for v in median_ratio_interval([], [1.0]))
+    assert median_ratio_interval(same, same) == (low, high)  # seeded

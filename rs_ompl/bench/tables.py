@@ -12,8 +12,11 @@ import statistics
 from collections import defaultdict
 from pathlib import Path
 
+import numpy as np
+
 OURS, THEIRS = "geometric", "ompl"
 LENGTH_TOLERANCE = 0.01  # quality target: our median length at most 1 % above OMPL's
+BOOTSTRAP = 2000  # resamples for the interval of a ratio of medians (seeded: reproducible)
 
 
 def load_records(results) -> list[dict]:
@@ -123,11 +126,25 @@ def family_rows(records: list[dict], at=(1.0, 5.0)) -> list[dict]:
     return rows
 
 
+def median_ratio_interval(ours, theirs, level: float = 0.95, seed: int = 0):
+    """Bootstrap interval of median(ours) / median(theirs): resample each side with
+    replacement ``BOOTSTRAP`` times; NaNs when a side is empty."""
+    ours, theirs = np.asarray(ours, float), np.asarray(theirs, float)
+    if not len(ours) or not len(theirs):
+        return math.nan, math.nan
+    rng = np.random.default_rng(seed)
+    a = np.median(rng.choice(ours, (BOOTSTRAP, len(ours))), axis=1)
+    b = np.median(rng.choice(theirs, (BOOTSTRAP, len(theirs))), axis=1)
+    low, high = np.quantile(a / b, [(1 - level) / 2, (1 + level) / 2])
+    return float(low), float(high)
+
+
 def target_rows(records: list[dict]) -> list[dict]:
     """The targets, per scene and planner, each with its ratio and whether it is met.
 
     * throughput (RRT*, bundled scenes): our vertices per second / OMPL's >= 1;
-    * quality: our median final length / OMPL's <= 1.01 (both medians over solved runs);
+    * quality: our median final length / OMPL's <= 1.01 (both medians over solved runs), with
+      a 95 % bootstrap interval of that ratio;
     * success: our solved runs >= OMPL's.
     """
     rows = []
@@ -138,15 +155,17 @@ def target_rows(records: list[dict]) -> list[dict]:
             continue
         vps = (median(map(vertices_per_second, ours)) / median(map(vertices_per_second, theirs))
                if planner == "rrtstar" and scene_family(runs[0]) == "bundled" else math.nan)
-        length = (median([r.get("length") for r in ours if r.get("solved")])
-                  / median([r.get("length") for r in theirs if r.get("solved")]))
+        our_lengths = [r["length"] for r in ours if r.get("solved")]
+        their_lengths = [r["length"] for r in theirs if r.get("solved")]
+        length = median(our_lengths) / median(their_lengths)
+        low, high = median_ratio_interval(our_lengths, their_lengths)
         solved = (sum(1 for r in ours if r.get("solved")),
                   sum(1 for r in theirs if r.get("solved")))
         rows.append({
             "scene": scene, "planner": planner,
             "vertices_per_s_ratio": vps,
             "throughput_met": "-" if math.isnan(vps) else ("yes" if vps >= 1.0 else "no"),
-            "length_ratio": length,
+            "length_ratio": length, "ratio_low_95": low, "ratio_high_95": high,
             "quality_met": "-" if math.isnan(length)
             else ("yes" if length <= 1.0 + LENGTH_TOLERANCE else "no"),
             "solved_ours": solved[0], "solved_ompl": solved[1],
@@ -164,8 +183,10 @@ def missed_targets(rows: list[dict]) -> list[str]:
             out.append(f"{where}: vertices per second {r['vertices_per_s_ratio']:.2f}x OMPL's "
                        f"({100 * (1 - r['vertices_per_s_ratio']):.0f} % short)")
         if r["quality_met"] == "no":
+            ci = (f"95 % interval of the ratio {r['ratio_low_95']:.3f}-{r['ratio_high_95']:.3f}"
+                  + (", includes 1" if r["ratio_low_95"] <= 1.0 else ""))
             out.append(f"{where}: median length {100 * (r['length_ratio'] - 1):.1f} % above "
-                       "OMPL's")
+                       f"OMPL's ({ci})")
         if r["success_met"] == "no":
             out.append(f"{where}: solved {r['solved_ours']} against OMPL's {r['solved_ompl']}")
     return out
