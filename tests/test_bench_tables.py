@@ -88,3 +88,13 @@ def test_median_ratio_interval():
     assert median_ratio_interval([4.0, 4.0], [2.0, 2.0, 2.0]) == (2.0, 2.0)
     assert all(math.isnan(v) for v in median_ratio_interval([], [1.0]))
     assert median_ratio_interval(same, same) == (low, high)  # seeded
+
+
+def test_cost_at_the_time_limit_is_the_handed_over_cost_and_unknown_is_nan():
+    prm = record("/s/bay.json", "geometric", 3, 9.0, 100, [(0.5, None, 1), (5.2, 9.0, 9)],
+                 planner="prmstar")
+    prm["first_solution_time"] = None
+    assert cost_at(prm, 5.0) == 9.0  # the end of a 5 s budget, though sampled at 5.2 s
+    assert math.isnan(cost_at(prm, 1.0))  # found at some unknown time
+    rows = {r["space"]: r for r in summary_rows([prm])}
+    assert math.isnan(rows["geometric"]["solved_at_1s"]) and rows["geometric"]["solved_at_5s"] == 1

@@ -45,7 +45,16 @@ def scene_family(record: dict) -> str:
 
 
 def cost_at(record: dict, t: float) -> float:
-    """Best cost of a run at time ``t`` (s) from its anytime curve; inf before a solution."""
+    """Best cost of a run at time ``t`` (s) from its anytime curve; inf before a solution.
+
+    At or after the run's time limit this is the cost the planner handed over at the end.
+    NaN when unknown: a solved run with no first-solution time (PRM* in ompl 1.7.0 keeps its
+    cost to itself until it returns) before its time limit.
+    """
+    if t >= record.get("time_limit", math.inf):
+        t = math.inf
+    elif record.get("solved") and record.get("first_solution_time") is None:
+        return math.nan
     best = math.inf
     for time_s, cost, _ in record.get("progress") or []:
         if time_s > t:
@@ -53,6 +62,14 @@ def cost_at(record: dict, t: float) -> float:
         if cost is not None and math.isfinite(cost):
             best = cost
     return best
+
+
+def solved_count(costs) -> float:
+    """How many of ``costs`` (from :func:`cost_at`) are solutions; NaN when any is unknown."""
+    costs = list(costs)
+    if any(math.isnan(c) for c in costs):
+        return math.nan
+    return sum(1 for c in costs if math.isfinite(c))
 
 
 def vertices_per_second(record: dict) -> float:
@@ -81,7 +98,7 @@ def summary_rows(records: list[dict], at=(1.0, 5.0)) -> list[dict]:
                "median_vertices": median([r.get("vertices") for r in runs])}
         for t in at:
             costs = [cost_at(r, t) for r in runs]
-            row[f"solved_at_{t:g}s"] = sum(1 for c in costs if math.isfinite(c))
+            row[f"solved_at_{t:g}s"] = solved_count(costs)
             row[f"median_cost_at_{t:g}s"] = median(costs)
         rows.append(row)
     return rows
@@ -113,7 +130,7 @@ def family_rows(records: list[dict], at=(1.0, 5.0)) -> list[dict]:
         for space, label in ((OURS, "ours"), (THEIRS, "ompl")):
             mine = [r for r in runs if r["space"] == space]
             for t in at:
-                solved = sum(1 for r in mine if math.isfinite(cost_at(r, t)))
+                solved = solved_count(cost_at(r, t) for r in mine)
                 row[f"{label}_solved_{t:g}s_%"] = 100.0 * solved / len(mine) if mine \
                     else math.nan
             row[f"{label}_median_first_s"] = median([r.get("first_solution_time")
