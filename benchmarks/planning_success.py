@@ -15,19 +15,15 @@ import argparse
 import json
 import os
 import platform
-import statistics
 import tempfile
 import time
 from pathlib import Path
 
 from rs_ompl.bench.sweep import make_specs, run_sweep
+from rs_ompl.bench.tables import median, scene_name
 from rs_ompl.cli import bundled_scenes
 
 TPCAP = Path(__file__).resolve().parent.parent.parent / "shared" / "tpcap"
-
-
-def _median(values):
-    return statistics.median(values) if values else float("nan")
 
 
 def main() -> None:
@@ -55,7 +51,7 @@ def main() -> None:
         records = run_sweep(specs, args.out or tmp, args.jobs)
     table: dict = {}
     for r in records:
-        row = table.setdefault((r.get("scene_name") or Path(r["scene"]).stem, r["space"]),
+        row = table.setdefault((scene_name(r), r["space"]),
                                {"runs": 0, "solved": 0, "lengths": [], "cusps": [],
                                 "vertices": []})
         row["runs"] += 1
@@ -72,7 +68,7 @@ def main() -> None:
           f"{'median vertices':>16}")
     out_rows = []
     for (name, space), row in table.items():
-        med, cus, ver = (_median(row[k]) for k in ("lengths", "cusps", "vertices"))
+        med, cus, ver = (median(row[k]) for k in ("lengths", "cusps", "vertices"))
         print(f"{name:<22} {space:<10} {row['solved']:>3}/{row['runs']:<4} {med:>14.2f} "
               f"{cus:>13.1f} {ver:>16.0f}")
         out_rows.append({"scene": name, "space": space, "runs": row["runs"],

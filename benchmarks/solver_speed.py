@@ -55,7 +55,14 @@ def cold_start(cache_dir: str | None) -> float:
     return float(out.stdout.strip())
 
 
-INTERPRETED = "interpreted"  # row-name prefix of the same-implementation comparison
+def random_poses(rng: np.random.Generator, k: int) -> np.ndarray:
+    """``k`` poses, positions uniform in [-10, 10]^2 (metres), headings in [-pi, pi)."""
+    return np.column_stack([rng.uniform(-10, 10, (k, 2)), rng.uniform(-math.pi, math.pi, k)])
+
+
+# Row names of the same-implementation comparison.
+INTERPRETED_OURS = "interpreted: geometric, pure Python (per call)"
+INTERPRETED_REFERENCE = "interpreted: exhaustive reference (per call)"
 
 
 def interpreted_rows(pairs: int, seed: int) -> dict[str, float]:
@@ -68,7 +75,7 @@ def interpreted_rows(pairs: int, seed: int) -> dict[str, float]:
     env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
     out = subprocess.run([sys.executable, __file__, "--interpreted-child", str(pairs),
                           "--seed", str(seed)], env=env, capture_output=True, text=True,
-                         check=True)
+                         check=True)  # runs _interpreted_child
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -76,8 +83,7 @@ def _interpreted_child(pairs: int, seed: int) -> None:
     from rs_ompl.rs import geometric
 
     rng = np.random.default_rng(seed)
-    s = np.column_stack([rng.uniform(-10, 10, (pairs, 2)), rng.uniform(-math.pi, math.pi, pairs)])
-    g = np.column_stack([rng.uniform(-10, 10, (pairs, 2)), rng.uniform(-math.pi, math.pi, pairs)])
+    s, g = random_poses(rng, pairs), random_poses(rng, pairs)
     sl, gl = s.tolist(), g.tolist()
     ref_n = max(1, pairs // 10)  # the reference is ~400x slower per single query
 
@@ -89,29 +95,26 @@ def _interpreted_child(pairs: int, seed: int) -> None:
         for i in range(ref_n):
             exhaustive.lengths(s[i:i + 1], g[i:i + 1], 1.0)
 
-    print(json.dumps({
-        f"{INTERPRETED}: geometric, pure Python (per call)": best_of(ours, 3) / pairs,
-        f"{INTERPRETED}: exhaustive reference (per call)": best_of(reference, 3) / ref_n}))
+    print(json.dumps({INTERPRETED_OURS: best_of(ours, 3) / pairs,
+                      INTERPRETED_REFERENCE: best_of(reference, 3) / ref_n}))
 
 
 def main() -> None:
-    if len(sys.argv) > 2 and sys.argv[1] == "--interpreted-child":
-        _interpreted_child(int(sys.argv[2]), int(sys.argv[4]))
-        return
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--calls", type=int, default=20_000)
     ap.add_argument("--batch", type=int, default=100_000)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--json", default="benchmarks/results/solver_speed.json")
+    ap.add_argument("--interpreted-child", type=int, metavar="PAIRS", help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if args.interpreted_child:
+        _interpreted_child(args.interpreted_child, args.seed)
+        return
     rng = np.random.default_rng(args.seed)
     n = args.calls
 
-    def poses(k):
-        return np.column_stack([rng.uniform(-10, 10, (k, 2)), rng.uniform(-math.pi, math.pi, k)])
-
-    starts, goals = poses(n), poses(n)
+    starts, goals = random_poses(rng, n), random_poses(rng, n)
     sl = [tuple(r) for r in starts.tolist()]
     gl = [tuple(r) for r in goals.tolist()]
     radius = 1.0
@@ -140,7 +143,7 @@ def main() -> None:
     sp = rs_ompl.shortest_path
     rows["rs_ompl.shortest_path (per call)"] = best_of(
         loop(sp, sl[:5000], gl[:5000]), args.repeats) / min(n, 5000)
-    big_s, big_g = poses(args.batch), poses(args.batch)
+    big_s, big_g = random_poses(rng, args.batch), random_poses(rng, args.batch)
     rs_ompl.distances(big_s[:10], big_g[:10])
     rows[f"rs_ompl.distances (per pair, N={args.batch})"] = best_of(
         lambda: rs_ompl.distances(big_s, big_g), args.repeats) / args.batch
@@ -171,9 +174,9 @@ def main() -> None:
     print(f"{'method':<60} {'us/query':>10} {'x OMPL':>8}")
     for name, t in rows.items():
         print(f"{name:<60} {t * 1e6:>10.3f} {t / base:>8.3f}")
-    same = [t for name, t in rows.items() if name.startswith(INTERPRETED)]
+    speedup = rows[INTERPRETED_REFERENCE] / rows[INTERPRETED_OURS]
     print(f"same implementation (interpreted, one query per call): geometric "
-          f"{same[1] / same[0]:.0f}x faster than the exhaustive reference")
+          f"{speedup:.0f}x faster than the exhaustive reference")
     print(f"candidate types per query: mean {counts.mean():.2f}, max {counts.max()} "
           f"(exhaustive reference: 48 words)")
     print(f"max relative difference to OMPL on these pairs: {agree:.2e}")
@@ -187,7 +190,7 @@ def main() -> None:
         "ratio_to_ompl": {k: v / base for k, v in rows.items()},
         "candidates_mean": float(counts.mean()), "candidates_max": int(counts.max()),
         "max_rel_diff_to_ompl": agree,
-        "interpreted_speedup_over_exhaustive": same[1] / same[0],
+        "interpreted_speedup_over_exhaustive": speedup,
         "cold_start_cached_s": cold_cached, "cold_start_compile_s": cold_compile,
     }
     os.makedirs(os.path.dirname(args.json) or ".", exist_ok=True)

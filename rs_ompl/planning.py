@@ -266,13 +266,10 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
 
     stats = {"validity_checks": validity_checks[0], "collision_checks": planning_world.checks,
              "resolution_m": resolution, "path_step_m": step, "grown_from": root}
-    props = algo.getPlannerProgressProperties()
-    for key, name in (("iterations INTEGER", "iterations"), ("best cost REAL", "best_cost")):
-        if key in props:
-            try:
-                stats[name] = float(props[key]())
-            except (TypeError, ValueError):
-                pass
+    for name, value in (("iterations", monitor.property("iterations INTEGER")),
+                        ("best_cost", monitor.best_cost())):
+        if not math.isnan(value):
+            stats[name] = value
     if progress_interval is not None:
         stats["progress"] = monitor.samples
     stats["first_solution_time"] = monitor.first_solution
@@ -329,7 +326,8 @@ class _Monitor:
         self.first_solution: float | None = None
         self.samples: list[list[float]] = []
 
-    def _property(self, key: str) -> float:
+    def property(self, key: str) -> float:
+        """A planner progress property as a number; NaN when absent or not a number."""
         if key not in self._props:
             return math.nan
         try:
@@ -341,9 +339,9 @@ class _Monitor:
         """The planner's best cost so far (RRT* and kin: "best cost REAL", BIT* and ABIT*:
         "best cost DOUBLE"), else the length of a solution already handed over; NaN when
         neither is known (PRM* in ompl 1.7.0 reports its cost only after solving)."""
-        cost = self._property("best cost REAL")
+        cost = self.property("best cost REAL")
         if math.isnan(cost):
-            cost = self._property("best cost DOUBLE")
+            cost = self.property("best cost DOUBLE")
         if math.isnan(cost) and self._pdef.hasExactSolution():
             cost = self._pdef.getSolutionPath().length()
         return cost
@@ -357,7 +355,7 @@ class _Monitor:
             # RRT* and kin report a finite best cost long before they hand the path over.
             self.first_solution = t
         if self._interval is not None and t >= self._next:
-            self.samples.append([t, cost, self._property("iterations INTEGER")])
+            self.samples.append([t, cost, self.property("iterations INTEGER")])
             self._next += self._interval
         return t >= self._limit
 
@@ -370,7 +368,7 @@ class _Monitor:
             last = self.samples[-1][0] if self.samples else 0.0
             self.samples.append([max(last, min(elapsed, self._limit)),
                                  math.inf if cost is None else cost,
-                                 self._property("iterations INTEGER")])
+                                 self.property("iterations INTEGER")])
 
 
 def _replace(result: PlanResult, **changes) -> PlanResult:

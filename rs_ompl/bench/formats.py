@@ -18,6 +18,8 @@ import time
 from collections import defaultdict
 from pathlib import Path
 
+from .tables import scene_name
+
 SPACE_LABEL = {"geometric": "rs_ompl", "ompl": "OMPL_ReedsShepp"}
 # Run properties written to the log and the database: (name in the log, type, record key).
 RUN_PROPERTIES = (
@@ -81,7 +83,7 @@ def write_json(records: list[dict], path) -> None:
 def _by_experiment(records: list[dict]) -> dict:
     groups: dict = defaultdict(lambda: defaultdict(list))
     for r in records:
-        groups[(r.get("scene_name") or r["key"].split("__")[0], r["time_limit"])][
+        groups[(scene_name(r), r["time_limit"])][
             planner_label(r)].append(r)
     return groups
 

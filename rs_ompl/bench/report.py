@@ -115,11 +115,8 @@ def plot_first_solution(records: list[dict], path) -> None:
     plt.close(fig)
 
 
-def plot_solver_speed(speed_json, path) -> bool:
-    speed_json = Path(speed_json)
-    if not speed_json.is_file():
-        return False
-    data = json.loads(speed_json.read_text())
+def plot_solver_speed(data: dict, path) -> None:
+    """Bars of ``benchmarks/solver_speed.py`` output (its JSON, loaded): time per query."""
     plt = _plt()
     names = list(data["seconds_per_query"])
     values = [data["seconds_per_query"][n] * 1e6 for n in names]
@@ -132,12 +129,10 @@ def plot_solver_speed(speed_json, path) -> bool:
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
-    return True
 
 
-def solver_speed_markdown(speed_json) -> str:
+def solver_speed_markdown(data: dict) -> str:
     """A table of ``benchmarks/solver_speed.py`` output: time per query and ratio to OMPL's."""
-    data = json.loads(Path(speed_json).read_text())
     rows = [{"query": name, "us_per_query": sec * 1e6, "ratio_to_ompl": data["ratio_to_ompl"][name]}
             for name, sec in data["seconds_per_query"].items()]
     return (markdown(rows) + f"\nCandidate types solved per query: mean "
@@ -154,7 +149,10 @@ def write_report(results, out=None, speed_json="benchmarks/results/solver_speed.
     plot_success(rows, out / "success.png")
     plot_cost_curves(records, out / "cost_vs_time.png")
     plot_first_solution(records, out / "first_solution.png")
-    has_speed = plot_solver_speed(speed_json, out / "solver_speed.png")
+    speed_json = Path(speed_json)
+    speed = json.loads(speed_json.read_text()) if speed_json.is_file() else None
+    if speed is not None:
+        plot_solver_speed(speed, out / "solver_speed.png")
     text = ["# rs_ompl benchmark report", "",
             f"{len(records)} runs. Ours: `geometric`; OMPL's `ReedsSheppStateSpace`: `ompl`.", "",
             "## Per scene family", "",
@@ -169,8 +167,8 @@ def write_report(results, out=None, speed_json="benchmarks/results/solver_speed.
             else "All targets met.\n",
             "## Per scene", "", markdown(rows), "![success](success.png)", "",
             "![cost vs time](cost_vs_time.png)", "", "![first solution](first_solution.png)"]
-    if has_speed:
-        text += ["", "## Solver", "", solver_speed_markdown(speed_json),
+    if speed is not None:
+        text += ["", "## Solver", "", solver_speed_markdown(speed),
                  "![solver speed](solver_speed.png)"]
     md = out / "summary.md"
     md.write_text("\n".join(text) + "\n")

@@ -36,6 +36,7 @@ def median(values) -> float:
 
 
 def scene_name(record: dict) -> str:
+    """The scene's name; records made before names were kept: the scene part of the key."""
     return record.get("scene_name") or record["key"].split("__")[0]
 
 
@@ -176,8 +177,6 @@ def target_rows(records: list[dict]) -> list[dict]:
         their_lengths = [r["length"] for r in theirs if r.get("solved")]
         length = median(our_lengths) / median(their_lengths)
         low, high = median_ratio_interval(our_lengths, their_lengths)
-        solved = (sum(1 for r in ours if r.get("solved")),
-                  sum(1 for r in theirs if r.get("solved")))
         rows.append({
             "scene": scene, "planner": planner,
             "vertices_per_s_ratio": vps,
@@ -185,8 +184,8 @@ def target_rows(records: list[dict]) -> list[dict]:
             "length_ratio": length, "ratio_low_95": low, "ratio_high_95": high,
             "quality_met": "-" if math.isnan(length)
             else ("yes" if length <= 1.0 + LENGTH_TOLERANCE else "no"),
-            "solved_ours": solved[0], "solved_ompl": solved[1],
-            "success_met": "yes" if solved[0] >= solved[1] else "no",
+            "solved_ours": len(our_lengths), "solved_ompl": len(their_lengths),
+            "success_met": "yes" if len(our_lengths) >= len(their_lengths) else "no",
         })
     return rows
 
