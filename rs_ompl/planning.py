@@ -21,6 +21,7 @@ from .ompl_plugin.planners import PLANNERS, RESOLUTION
 from .ompl_plugin.state_space import GeometricReedsSheppStateSpace
 from .rs.path import Path, Segment
 from .rs.solver import shortest_path
+from .tight_end import Checks, MotionCheck, Stage, StageSettings, run_stage
 from .world.collision import World
 from .world.scene import Scene, load_any
 
@@ -28,6 +29,15 @@ GROW_FROM = ("auto", "start", "goal")
 SPACES = ("geometric", "ompl")
 # Simplification runs after planning for at most this fraction of the time limit.
 SIMPLIFY_SHARE = 0.1
+# The tight-end stage (rs_ompl.tight_end) may use at most this share of the time limit, and
+# checks its manoeuvres at this resolution (metres of body motion between checked footprints,
+# padding half of it): the ways out of the tightest slots pass closer to the walls than the
+# planner's padding.
+STAGE_SHARE = 0.4
+# Before the stage, the planner tries alone for this share of the time limit; the stage runs
+# only when that finds no exact solution (easy scenes never pay for it).
+PROBE_SHARE = 0.1
+STAGE_RESOLUTION = 0.02
 
 
 def planner_params(scene: Scene) -> dict:
@@ -185,7 +195,8 @@ def tree_root(world: World, scene: Scene) -> str:
 def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = "geometric",
          seed: int | None = None, simplify: bool = True,
          resolution: float = RESOLUTION, params: dict | None = None,
-         progress_interval: float | None = None, grow_from: str = "auto") -> PlanResult:
+         progress_interval: float | None = None, grow_from: str = "auto",
+         tight_end: bool = True) -> PlanResult:
     """Plan a path for ``scene`` (a :class:`Scene` or a scene/TPCAP file path).
 
     ``planner``: a key of :data:`PLANNERS`; ``time_limit``: seconds of planning (simplification
@@ -198,7 +209,9 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     ``[time, best cost, iterations]`` during planning (the anytime curve) and
     ``stats["first_solution_time"]`` records when the first exact solution appeared;
     ``grow_from``: ``"start"``, ``"goal"`` or ``"auto"``, the end the planner starts from (see
-    :func:`tree_root`). The objective is path length.
+    :func:`tree_root`); ``tight_end``: run the tight-end stage (:mod:`rs_ompl.tight_end`) before
+    planning: manoeuvres out of an end without room, whose poses with room become extra start
+    or goal states of the planner. The objective is path length.
     """
     if not isinstance(scene, Scene):
         scene = load_any(scene)
@@ -256,9 +269,30 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     t0 = time.perf_counter()
     monitor = _Monitor(algo, ss.getProblemDefinition(), t0, float(time_limit),
                        progress_interval)
-    status = ss.solve(ob.PlannerTerminationCondition(ob.PlannerTerminationConditionFn(monitor)))
+
+    def ptc():  # a fresh condition per solve call (measured: a second solve() with the same
+        # condition object returned at once)
+        return ob.PlannerTerminationCondition(ob.PlannerTerminationConditionFn(monitor))
+
+    stage, starts, goals, stage_done = None, [tuple(ends[0])], [tuple(ends[1])], 0.0
+    if tight_end:  # plan briefly from the ends; the stage only when that found nothing
+        monitor.stop_at = PROBE_SHARE * float(time_limit)
+        status = ss.solve(ptc())
+        monitor.stop_at = float(time_limit)
+        if not ss.haveExactSolutionPath():
+            stage = _run_stage(scene, planning_world, ends, resolution, float(time_limit))
+            stage_done = time.perf_counter() - t0
+            starts, goals = _end_poses(stage, ends)
+            _add_ends(ss, si, ompl_space, starts, goals)
+        elif time.perf_counter() - t0 < PROBE_SHARE * float(time_limit):
+            monitor.stop_at = 0.0  # the planner stopped at its first solution: done
+    status = ss.solve(ptc())
     solved = bool(ss.haveSolutionPath())
     exact = bool(ss.haveExactSolutionPath())
+    shot = stage is not None and stage.shot is not None
+    if shot:  # the stage's exact shot is a complete solution, ready when the stage ended
+        found = monitor.first_solution
+        monitor.first_solution = stage_done if found is None else min(found, stage_done)
     monitor.finish(time.perf_counter() - t0, ss.getSolutionPath().length() if exact else None)
     if solved and simplify and exact:
         ss.simplifySolution(SIMPLIFY_SHARE * float(time_limit))
@@ -283,20 +317,23 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
         stats.update(motions_checked=validator.motions_checked,
                      motion_poses_checked=validator.poses_checked)
 
+    if stage is not None:
+        stats.update(_stage_stats(stage))
     r = scene.vehicle.turning_radius
     empty = PlanResult(scene.name, planner, space, False, False, "", math.inf, 0,
                        np.zeros((0, 3)), (), elapsed, r, scene.origin, stats)
-    if not exact:
+    if not (exact or shot):
         reason = "approximate solution only" if solved else f"no solution: {status}"
         return _replace(empty, reason=f"{reason} within {time_limit} s")
-    path = ss.getSolutionPath()
-    local = [_pose(path.getState(i)) for i in range(path.getStateCount())]
+    path = ss.getSolutionPath() if exact else None
+    local, source = _choose_chain(stage, path, starts, goals, r)
+    stats["solution_from"] = source
     if root == "goal":  # a Reeds-Shepp path driven backwards is a path: reverse the list
         local.reverse()
     local[0], local[-1] = scene.start, scene.goal  # the end states themselves, exactly
     edges = [shortest_path(local[i], local[i + 1], r) for i in range(len(local) - 1)]
     problem = _recheck(world, edges, step / 4.0)
-    if space == "ompl":
+    if space == "ompl" and source == "planner":
         problem = problem or _recheck_ompl(world, ompl_space, path, step / 4.0)
     if problem:
         return _replace(empty, reason=f"re-check failed: {problem}")
@@ -307,6 +344,91 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
                       math.fsum(e.length for e in edges), cusps, states,
                       tuple(tuple(Segment(*s) for s in e.segments) for e in edges), elapsed, r,
                       scene.origin, stats)
+
+
+def _run_stage(scene: Scene, planning_world: World, ends, resolution: float,
+               time_limit: float) -> Stage:
+    """The tight-end stage for the planner's start end ``ends[0]`` and goal end ``ends[1]``:
+    manoeuvres checked at :data:`STAGE_RESOLUTION` (or the planner's, if finer), the room
+    test with the planner's own check."""
+    r = scene.vehicle.turning_radius
+    fine = min(resolution, STAGE_RESOLUTION)
+    stage_world = World(scene, padding=0.5 * fine)
+    move = MotionCheck(stage_world.first_invalid, stage_world.any_invalid,
+                       path_step(scene.vehicle, fine), r)
+    room = MotionCheck(planning_world.first_invalid, planning_world.any_invalid,
+                       path_step(scene.vehicle, resolution), r)
+    settings = StageSettings(reach=planner_params(scene)["range"],
+                             time_limit=STAGE_SHARE * time_limit)
+    return run_stage(ends[0], ends[1], Checks(move, room, planning_world.is_valid), settings)
+
+
+def _end_poses(stage: Stage | None, ends) -> tuple[list, list]:
+    """The planner's start states and goal states: each end, and the poses with room of its
+    manoeuvre tree when it was tight."""
+    starts, goals = [tuple(ends[0])], [tuple(ends[1])]
+    if stage is not None:
+        for tree, out in ((stage.start_tree, starts), (stage.goal_tree, goals)):
+            if tree.tight:
+                out.extend(tree.room_poses())
+    return starts, goals
+
+
+def _add_ends(ss, si, space, starts: list, goals: list) -> None:
+    """Add ``starts[1:]`` as start states and, when there are several goals, make the goal
+    ``ob.GoalStates`` of all of ``goals`` (the planner picks both up when solving again)."""
+    pdef = ss.getProblemDefinition()
+    for pose in starts[1:]:
+        pdef.addStartState(_state(space, pose))
+    if len(goals) > 1:
+        goal = ob.GoalStates(si)
+        for pose in goals:
+            goal.addState(_state(space, pose))
+        ss.setGoal(goal)
+
+
+def _nearest(poses: list, pose) -> int:
+    d = np.asarray(poses, dtype=float) - np.asarray(pose, dtype=float)
+    d[:, 2] = np.remainder(d[:, 2] + math.pi, 2 * math.pi) - math.pi
+    return int(np.argmin((d * d).sum(axis=1)))
+
+
+def _tree_index(tree, k: int) -> int:
+    """Index in ``tree`` of the ``k``-th start (or goal) pose of :func:`_end_poses`."""
+    return 0 if k == 0 else tree.room[k - 1]
+
+
+def _chain_length(chain: list, r: float) -> float:
+    return math.fsum(shortest_path(a, b, r).length for a, b in zip(chain, chain[1:], strict=False))
+
+
+def _choose_chain(stage: Stage | None, path, starts, goals, r: float) -> tuple[list, str]:
+    """The solution as poses from the planner's start end to its goal end, and where it came
+    from: ``"planner"`` (the planner's path with the manoeuvres to the start and goal poses
+    it used) or ``"shot"`` (the stage's exact shot), whichever is shorter."""
+    candidates = []
+    if path is not None:
+        local = [_pose(path.getState(i)) for i in range(path.getStateCount())]
+        i, j = _nearest(starts, local[0]), _nearest(goals, local[-1])
+        local[0], local[-1] = starts[i], goals[j]
+        if stage is not None:
+            head = stage.start_tree.chain(_tree_index(stage.start_tree, i))
+            tail = stage.goal_tree.chain(_tree_index(stage.goal_tree, j))
+            local = head[:-1] + local + tail[::-1][1:]
+        candidates.append((_chain_length(local, r), local, "planner"))
+    if stage is not None and stage.shot is not None:
+        chain = stage.shot_chain()
+        candidates.append((_chain_length(chain, r), chain, "shot"))
+    _, chain, source = min(candidates, key=lambda c: c[0])
+    return list(chain), source
+
+
+def _stage_stats(stage: Stage) -> dict:
+    trees = (stage.start_tree, stage.goal_tree)
+    return {"tight_end_poses": stage.tight_poses, "tight_end_time": stage.seconds,
+            "tight_end_nodes": sum(len(t.poses) for t in trees if t.tight),
+            "tight_end_checks": sum(t.checks for t in trees),
+            "tight_end_shot": stage.shot.length if stage.shot is not None else None}
 
 
 class _Monitor:
@@ -323,6 +445,7 @@ class _Monitor:
         self._limit = limit
         self._interval = interval
         self._next = 0.0
+        self.stop_at = limit  # when to stop this solve call (seconds after t0)
         self.first_solution: float | None = None
         self.samples: list[list[float]] = []
 
@@ -357,7 +480,7 @@ class _Monitor:
         if self._interval is not None and t >= self._next:
             self.samples.append([t, cost, self.property("iterations INTEGER")])
             self._next += self._interval
-        return t >= self._limit
+        return t >= min(self._limit, self.stop_at)
 
     def finish(self, elapsed: float, cost: float | None) -> None:
         """After solving: a planner that stopped early stopped at its first solution; the
