@@ -1,6 +1,10 @@
 """rs_ompl: exact time-optimal Reeds-Shepp paths (Wang, Chen, Soueres) as an OMPL state space."""
 
-from .rs import (
+from .ompl_plugin.exit_cure import install as _install_exit_cure
+
+_install_exit_cure()  # first: any later ``from ompl import base`` is then exit-safe
+
+from .rs import (  # noqa: E402
     Path,
     Segment,
     SolveStats,

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 from pathlib import Path
 
@@ -149,19 +148,14 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, TypeError, RuntimeError) as exc:
         print(f"rs-ompl: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("rs-ompl: interrupted", file=sys.stderr)
+        return 130
 
 
 def run() -> None:
-    """Console-script entry point: ``main`` and a hard exit with its status.
-
-    ompl 1.7.0's BIT* and ABIT* crash in static destructors at interpreter exit (status 139)
-    even with the compat shim; everything is written by then, so the process leaves without
-    running them.
-    """
-    code = main()
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(code)
+    """Console-script entry point: exit with the status of :func:`main`."""
+    sys.exit(main())
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import json
 import math
+import signal
+import threading
 import time
 from dataclasses import dataclass, field
 
@@ -28,6 +30,11 @@ GROW_FROM = ("auto", "start", "goal")
 SPACES = ("geometric", "ompl")
 # Simplification runs after planning for at most this fraction of the time limit.
 SIMPLIFY_SHARE = 0.1
+# Planners whose getPlannerData keeps every sample alive in a function-static set (ompl 1.7.0
+# BITstar::ImplicitGraph::getGraphAsPlannerData; ABIT* inherits it): those states are freed by
+# C++ static destructors after Python has shut down, through the Python-wrapped state space,
+# which crashes the interpreter at exit (status 139). Their vertex count is therefore not read.
+PINS_STATES = ("bitstar", "abitstar")
 
 
 def planner_params(scene: Scene) -> dict:
@@ -45,6 +52,16 @@ def planner_params(scene: Scene) -> dict:
 
 RANGE_RADII = 1.5
 GOAL_BIAS = 0.2
+# ompl 1.7.0's FMT::updateNeighborhood takes the last element of a neighbourhood that is empty
+# when a sample has no neighbour within the r-disc (use_k_nearest 0): a segfault. FMT keeps its
+# k-nearest default; other planners ignore this.
+PLANNER_FIXES = {"fmt": {"use_k_nearest": 1}}
+
+
+def _refuse_crashing_params(planner: str, chosen: dict) -> None:
+    if planner == "fmt" and str(chosen.get("use_k_nearest", 1)).strip().lower() in ("0", "false"):
+        raise ValueError("params: fmt with use_k_nearest=0 crashes ompl 1.7.0 (FMT reads an "
+                         "empty r-disc neighbourhood); use the k-nearest default")
 
 
 def path_step(vehicle, resolution: float = RESOLUTION) -> float:
@@ -245,7 +262,8 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     ss.setStartAndGoalStates(*(_state(ompl_space, pose) for pose in ends))
     ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
     algo = getattr(og, PLANNERS[planner])(si)
-    chosen = {**planner_params(scene), **(params or {})}
+    chosen = {**planner_params(scene), **PLANNER_FIXES.get(planner, {}), **(params or {})}
+    _refuse_crashing_params(planner, chosen)
     known = algo.params()
     for name, value in chosen.items():
         if known.hasParam(name):
@@ -254,14 +272,19 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     ss.setup()
 
     t0 = time.perf_counter()
-    monitor = _Monitor(algo, ss.getProblemDefinition(), t0, float(time_limit),
-                       progress_interval)
-    status = ss.solve(ob.PlannerTerminationCondition(ob.PlannerTerminationConditionFn(monitor)))
-    solved = bool(ss.haveSolutionPath())
-    exact = bool(ss.haveExactSolutionPath())
-    monitor.finish(time.perf_counter() - t0, ss.getSolutionPath().length() if exact else None)
-    if solved and simplify and exact:
-        ss.simplifySolution(SIMPLIFY_SHARE * float(time_limit))
+    with _StopOnSigint() as stop:
+        monitor = _Monitor(algo, ss.getProblemDefinition(), t0, float(time_limit),
+                           progress_interval, stop)
+        status = ss.solve(_condition(monitor))
+        solved = bool(ss.haveSolutionPath())
+        exact = bool(ss.haveExactSolutionPath())
+        monitor.finish(time.perf_counter() - t0, ss.getSolutionPath().length() if exact else None)
+        if solved and simplify and exact and not stop.requested:
+            deadline = time.perf_counter() + SIMPLIFY_SHARE * float(time_limit)
+            ss.simplifySolution(_condition(
+                lambda: stop.requested or time.perf_counter() >= deadline))
+    if stop.requested:
+        raise KeyboardInterrupt("planning interrupted (Ctrl-C)")
     elapsed = time.perf_counter() - t0
 
     stats = {"validity_checks": validity_checks[0], "collision_checks": planning_world.checks,
@@ -273,9 +296,10 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     if progress_interval is not None:
         stats["progress"] = monitor.samples
     stats["first_solution_time"] = monitor.first_solution
-    data = ob.PlannerData(si)
-    algo.getPlannerData(data)
-    stats["vertices"] = int(data.numVertices())
+    if planner not in PINS_STATES:
+        data = ob.PlannerData(si)
+        algo.getPlannerData(data)
+        stats["vertices"] = int(data.numVertices())
     if isinstance(ompl_space, GeometricReedsSheppStateSpace):
         stats.update(distance_calls=ompl_space.distance_calls,
                      interpolate_calls=ompl_space.interpolate_calls, solves=ompl_space.solves)
@@ -309,14 +333,49 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
                       scene.origin, stats)
 
 
+def _condition(fn) -> ob.PlannerTerminationCondition:
+    return ob.PlannerTerminationCondition(ob.PlannerTerminationConditionFn(fn))
+
+
+class _StopOnSigint:
+    """Ctrl-C while OMPL runs: ask the planner to stop instead of raising inside a callback.
+
+    A KeyboardInterrupt raised in a Python callback unwinds through OMPL's C++ (and, with
+    PRM*, surfaces as ``AttributeError: ... freeState``). Inside this context a SIGINT only
+    sets ``requested``; the termination conditions read it and the planner returns within one
+    iteration, after which :func:`plan` raises KeyboardInterrupt from Python. Only the default
+    handler in the main thread is replaced, and it is restored on exit.
+    """
+
+    def __init__(self):
+        self.requested = False
+        self._previous = None
+
+    def _handle(self, _signum, _frame) -> None:
+        self.requested = True
+
+    def __enter__(self) -> _StopOnSigint:
+        if (threading.current_thread() is threading.main_thread()
+                and signal.getsignal(signal.SIGINT) is signal.default_int_handler):
+            self._previous = signal.signal(signal.SIGINT, self._handle)
+        return self
+
+    def __exit__(self, *_exc) -> None:
+        if self._previous is not None:
+            signal.signal(signal.SIGINT, self._previous)
+
+
 class _Monitor:
     """Planner termination condition that also records the anytime curve.
 
-    Called by the planner between iterations: stops at the time limit, notes when the problem
-    first has an exact solution and, every ``interval`` seconds, the best cost and iterations.
+    Called by the planner between iterations: stops at the time limit or when ``stop``
+    (a :class:`_StopOnSigint`) was requested, notes when the problem first has an exact
+    solution and, every ``interval`` seconds, the best cost and iterations.
     """
 
-    def __init__(self, algo, pdef, t0: float, limit: float, interval: float | None):
+    def __init__(self, algo, pdef, t0: float, limit: float, interval: float | None,
+                 stop: _StopOnSigint | None = None):
+        self._stop = stop
         self._props = algo.getPlannerProgressProperties()
         self._pdef = pdef
         self._t0 = t0
@@ -357,7 +416,7 @@ class _Monitor:
         if self._interval is not None and t >= self._next:
             self.samples.append([t, cost, self.property("iterations INTEGER")])
             self._next += self._interval
-        return t >= self._limit
+        return t >= self._limit or (self._stop is not None and self._stop.requested)
 
     def finish(self, elapsed: float, cost: float | None) -> None:
         """After solving: a planner that stopped early stopped at its first solution; the

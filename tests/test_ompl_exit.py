@@ -1,10 +1,16 @@
-"""ompl 1.7.0 crashes at interpreter exit unless the compat shim runs first (DESIGN.md)."""
+"""ompl 1.7.0 crashes at interpreter exit unless the exit cure runs first (DESIGN.md); BIT*,
+ABIT* and FMT crash unless plan() avoids their ompl 1.7.0 defects. Each case runs in a fresh
+interpreter and must exit with status 0 (a crash is 139 or 134)."""
 
 import subprocess
 import sys
 from pathlib import Path
 
-SCRIPT = """
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+PLAN = """
 import rs_ompl
 from rs_ompl.ompl_plugin.compat import ob, og
 from rs_ompl.planning import plan
@@ -17,9 +23,57 @@ print(space.distance(a(), b()))
 """
 
 
+def run(script: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          timeout=300, cwd=ROOT)
+
+
 def test_fresh_interpreter_exits_cleanly():
-    root = Path(__file__).resolve().parent.parent
-    proc = subprocess.run([sys.executable, "-c", SCRIPT], capture_output=True, text=True,
-                          timeout=300, cwd=root)
+    proc = run(PLAN)
     assert proc.returncode == 0, proc.stderr
     assert abs(float(proc.stdout.strip()) - 5.8039197) < 1e-6
+
+
+@pytest.mark.parametrize("script", [
+    # the README's order: rs_ompl, then OMPL directly (the cure must not wait for the adapter)
+    "import rs_ompl\nfrom ompl import base as ob\nob.ReedsSheppStateSpace(1.0)",
+    "import ompl\nimport rs_ompl\nfrom ompl import base as ob\nob.ReedsSheppStateSpace(1.0)",
+    "from rs_ompl.rs import distance\nfrom ompl import geometric\n",
+])
+def test_import_orders_exit_cleanly(script):
+    proc = run(script)
+    assert proc.returncode == 0, proc.stderr
+    assert "RuntimeWarning" not in proc.stderr
+
+
+def test_late_import_warns():
+    proc = run("import warnings\nwarnings.simplefilter('error')\nfrom ompl import util\n"
+               "try:\n    import rs_ompl\nexcept RuntimeWarning as w:\n    print('warned', w)\n"
+               "import os\nos._exit(0)")
+    assert "warned" in proc.stdout and "import rs_ompl first" in proc.stdout
+
+
+@pytest.mark.parametrize("planner,space", [("bitstar", "ompl"), ("abitstar", "geometric")])
+def test_bitstar_script_exits_cleanly(planner, space):
+    """A user script that plans with BIT* or ABIT* and exits normally (no os._exit)."""
+    proc = run("from rs_ompl import plan\n"
+               f"r = plan('scenes/three-point-turn.json', {planner!r}, 0.5, {space!r}, seed=1)\n"
+               "print(r.stats['iterations'] if 'iterations' in r.stats else 'ran')")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert proc.stdout.strip()
+
+
+def test_fmt_does_not_segfault():
+    """FMT with r-disc neighbourhoods segfaults in ompl 1.7.0 on this scene and seed."""
+    proc = run("from rs_ompl import plan\n"
+               "r = plan('scenes/reverse-bay-parking.json', 'fmt', 3.0, 'geometric', seed=1)\n"
+               "print(r.solved)")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+
+
+def test_fmt_refuses_crashing_parameter():
+    from rs_ompl.planning import plan
+
+    with pytest.raises(ValueError, match="use_k_nearest"):
+        plan(ROOT / "scenes" / "three-point-turn.json", "fmt", 1.0,
+             params={"use_k_nearest": 0})
