@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import json
 import math
+import signal
+import threading
 import time
 from dataclasses import dataclass, field
 
@@ -38,6 +40,11 @@ STAGE_SHARE = 0.4
 # only when that finds no exact solution (easy scenes never pay for it).
 PROBE_SHARE = 0.1
 STAGE_RESOLUTION = 0.02
+# Planners whose getPlannerData keeps every sample alive in a function-static set (ompl 1.7.0
+# BITstar::ImplicitGraph::getGraphAsPlannerData; ABIT* inherits it): those states are freed by
+# C++ static destructors after Python has shut down, through the Python-wrapped state space,
+# which crashes the interpreter at exit (status 139). Their vertex count is therefore not read.
+PINS_STATES = ("bitstar", "abitstar")
 
 
 def planner_params(scene: Scene) -> dict:
@@ -55,6 +62,16 @@ def planner_params(scene: Scene) -> dict:
 
 RANGE_RADII = 1.5
 GOAL_BIAS = 0.2
+# ompl 1.7.0's FMT::updateNeighborhood takes the last element of a neighbourhood that is empty
+# when a sample has no neighbour within the r-disc (use_k_nearest 0): a segfault. FMT keeps its
+# k-nearest default; other planners ignore this.
+PLANNER_FIXES = {"fmt": {"use_k_nearest": 1}}
+
+
+def _refuse_crashing_params(planner: str, chosen: dict) -> None:
+    if planner == "fmt" and str(chosen.get("use_k_nearest", 1)).strip().lower() in ("0", "false"):
+        raise ValueError("params: fmt with use_k_nearest=0 crashes ompl 1.7.0 (FMT reads an "
+                         "empty r-disc neighbourhood); use the k-nearest default")
 
 
 def path_step(vehicle, resolution: float = RESOLUTION) -> float:
@@ -209,9 +226,10 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     ``[time, best cost, iterations]`` during planning (the anytime curve) and
     ``stats["first_solution_time"]`` records when the first exact solution appeared;
     ``grow_from``: ``"start"``, ``"goal"`` or ``"auto"``, the end the planner starts from (see
-    :func:`tree_root`); ``tight_end``: run the tight-end stage (:mod:`rs_ompl.tight_end`) before
-    planning: manoeuvres out of an end without room, whose poses with room become extra start
-    or goal states of the planner. The objective is path length.
+    :func:`tree_root`); ``tight_end``: when a short first solve (``PROBE_SHARE`` of the time
+    limit) finds no exact solution, run the tight-end stage (:mod:`rs_ompl.tight_end`):
+    manoeuvres out of each end without room, whose poses with room become extra start or goal
+    states of the planner, and exact shots between them. The objective is path length.
     """
     if not isinstance(scene, Scene):
         scene = load_any(scene)
@@ -258,7 +276,8 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     ss.setStartAndGoalStates(*(_state(ompl_space, pose) for pose in ends))
     ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
     algo = getattr(og, PLANNERS[planner])(si)
-    chosen = {**planner_params(scene), **(params or {})}
+    chosen = {**planner_params(scene), **PLANNER_FIXES.get(planner, {}), **(params or {})}
+    _refuse_crashing_params(planner, chosen)
     known = algo.params()
     for name, value in chosen.items():
         if known.hasParam(name):
@@ -267,35 +286,38 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     ss.setup()
 
     t0 = time.perf_counter()
-    monitor = _Monitor(algo, ss.getProblemDefinition(), t0, float(time_limit),
-                       progress_interval)
-
-    def ptc():  # a fresh condition per solve call (measured: a second solve() with the same
-        # condition object returned at once)
-        return ob.PlannerTerminationCondition(ob.PlannerTerminationConditionFn(monitor))
-
-    stage, starts, goals, stage_done = None, [tuple(ends[0])], [tuple(ends[1])], 0.0
-    if tight_end:  # plan briefly from the ends; the stage only when that found nothing
-        monitor.stop_at = PROBE_SHARE * float(time_limit)
-        status = ss.solve(ptc())
-        monitor.stop_at = float(time_limit)
-        if not ss.haveExactSolutionPath():
-            stage = _run_stage(scene, planning_world, ends, resolution, float(time_limit))
-            stage_done = time.perf_counter() - t0
-            starts, goals = _end_poses(stage, ends)
-            _add_ends(ss, si, ompl_space, starts, goals)
-        elif time.perf_counter() - t0 < PROBE_SHARE * float(time_limit):
-            monitor.stop_at = 0.0  # the planner stopped at its first solution: done
-    status = ss.solve(ptc())
-    solved = bool(ss.haveSolutionPath())
-    exact = bool(ss.haveExactSolutionPath())
-    shot = stage is not None and stage.shot is not None
-    if shot:  # the stage's exact shot is a complete solution, ready when the stage ended
-        found = monitor.first_solution
-        monitor.first_solution = stage_done if found is None else min(found, stage_done)
-    monitor.finish(time.perf_counter() - t0, ss.getSolutionPath().length() if exact else None)
-    if solved and simplify and exact:
-        ss.simplifySolution(SIMPLIFY_SHARE * float(time_limit))
+    with _StopOnSigint() as stop:
+        monitor = _Monitor(algo, ss.getProblemDefinition(), t0, float(time_limit),
+                           progress_interval, stop)
+        stage, starts, goals, stage_done = None, [tuple(ends[0])], [tuple(ends[1])], 0.0
+        if tight_end:  # plan briefly from the ends; the stage only when that found nothing
+            monitor.stop_at = PROBE_SHARE * float(time_limit)
+            # a fresh condition per solve call: a second solve() with the same condition
+            # object returned at once (measured)
+            status = ss.solve(_condition(monitor))
+            monitor.stop_at = float(time_limit)
+            if not ss.haveExactSolutionPath() and not stop.requested:
+                stage = _run_stage(scene, planning_world, ends, resolution, float(time_limit),
+                                   lambda: stop.requested)
+                stage_done = time.perf_counter() - t0
+                starts, goals = _end_poses(stage, ends)
+                _add_ends(ss, si, ompl_space, starts, goals)
+            elif time.perf_counter() - t0 < PROBE_SHARE * float(time_limit):
+                monitor.stop_at = 0.0  # the planner stopped at its first solution: done
+        status = ss.solve(_condition(monitor))
+        solved = bool(ss.haveSolutionPath())
+        exact = bool(ss.haveExactSolutionPath())
+        shot = stage is not None and stage.shot is not None
+        if shot:  # the stage's exact shot is a complete solution, ready when the stage ended
+            found = monitor.first_solution
+            monitor.first_solution = stage_done if found is None else min(found, stage_done)
+        monitor.finish(time.perf_counter() - t0, ss.getSolutionPath().length() if exact else None)
+        if solved and simplify and exact and not stop.requested:
+            deadline = time.perf_counter() + SIMPLIFY_SHARE * float(time_limit)
+            ss.simplifySolution(_condition(
+                lambda: stop.requested or time.perf_counter() >= deadline))
+    if stop.requested:
+        raise KeyboardInterrupt("planning interrupted (Ctrl-C)")
     elapsed = time.perf_counter() - t0
 
     stats = {"validity_checks": validity_checks[0], "collision_checks": planning_world.checks,
@@ -307,9 +329,10 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     if progress_interval is not None:
         stats["progress"] = monitor.samples
     stats["first_solution_time"] = monitor.first_solution
-    data = ob.PlannerData(si)
-    algo.getPlannerData(data)
-    stats["vertices"] = int(data.numVertices())
+    if planner not in PINS_STATES:
+        data = ob.PlannerData(si)
+        algo.getPlannerData(data)
+        stats["vertices"] = int(data.numVertices())
     if isinstance(ompl_space, GeometricReedsSheppStateSpace):
         stats.update(distance_calls=ompl_space.distance_calls,
                      interpolate_calls=ompl_space.interpolate_calls, solves=ompl_space.solves)
@@ -347,7 +370,7 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
 
 
 def _run_stage(scene: Scene, planning_world: World, ends, resolution: float,
-               time_limit: float) -> Stage:
+               time_limit: float, cancelled=None) -> Stage:
     """The tight-end stage for the planner's start end ``ends[0]`` and goal end ``ends[1]``:
     manoeuvres checked at :data:`STAGE_RESOLUTION` (or the planner's, if finer), the room
     test with the planner's own check."""
@@ -360,7 +383,8 @@ def _run_stage(scene: Scene, planning_world: World, ends, resolution: float,
                        path_step(scene.vehicle, resolution), r)
     settings = StageSettings(reach=planner_params(scene)["range"],
                              time_limit=STAGE_SHARE * time_limit)
-    return run_stage(ends[0], ends[1], Checks(move, room, planning_world.is_valid), settings)
+    return run_stage(ends[0], ends[1], Checks(move, room, planning_world.is_valid), settings,
+                     cancelled)
 
 
 def _end_poses(stage: Stage | None, ends) -> tuple[list, list]:
@@ -431,21 +455,56 @@ def _stage_stats(stage: Stage) -> dict:
             "tight_end_shot": stage.shot.length if stage.shot is not None else None}
 
 
+def _condition(fn) -> ob.PlannerTerminationCondition:
+    return ob.PlannerTerminationCondition(ob.PlannerTerminationConditionFn(fn))
+
+
+class _StopOnSigint:
+    """Ctrl-C while OMPL runs: ask the planner to stop instead of raising inside a callback.
+
+    A KeyboardInterrupt raised in a Python callback unwinds through OMPL's C++ (and, with
+    PRM*, surfaces as ``AttributeError: ... freeState``). Inside this context a SIGINT only
+    sets ``requested``; the termination conditions read it and the planner returns within one
+    iteration, after which :func:`plan` raises KeyboardInterrupt from Python. Only the default
+    handler in the main thread is replaced, and it is restored on exit.
+    """
+
+    def __init__(self):
+        self.requested = False
+        self._previous = None
+
+    def _handle(self, _signum, _frame) -> None:
+        self.requested = True
+
+    def __enter__(self) -> _StopOnSigint:
+        if (threading.current_thread() is threading.main_thread()
+                and signal.getsignal(signal.SIGINT) is signal.default_int_handler):
+            self._previous = signal.signal(signal.SIGINT, self._handle)
+        return self
+
+    def __exit__(self, *_exc) -> None:
+        if self._previous is not None:
+            signal.signal(signal.SIGINT, self._previous)
+
+
 class _Monitor:
     """Planner termination condition that also records the anytime curve.
 
-    Called by the planner between iterations: stops at the time limit, notes when the problem
-    first has an exact solution and, every ``interval`` seconds, the best cost and iterations.
+    Called by the planner between iterations: stops at the time limit or when ``stop``
+    (a :class:`_StopOnSigint`) was requested, notes when the problem first has an exact
+    solution and, every ``interval`` seconds, the best cost and iterations.
     """
 
-    def __init__(self, algo, pdef, t0: float, limit: float, interval: float | None):
+    def __init__(self, algo, pdef, t0: float, limit: float, interval: float | None,
+                 stop: _StopOnSigint | None = None):
+        self._stop = stop
         self._props = algo.getPlannerProgressProperties()
         self._pdef = pdef
         self._t0 = t0
         self._limit = limit
         self._interval = interval
         self._next = 0.0
-        self.stop_at = limit  # when to stop this solve call (seconds after t0)
+        self.stop_at = limit  # when this solve call stops (seconds after t0)
         self.first_solution: float | None = None
         self.samples: list[list[float]] = []
 
@@ -480,7 +539,8 @@ class _Monitor:
         if self._interval is not None and t >= self._next:
             self.samples.append([t, cost, self.property("iterations INTEGER")])
             self._next += self._interval
-        return t >= min(self._limit, self.stop_at)
+        stopped = self._stop is not None and self._stop.requested
+        return t >= min(self._limit, self.stop_at) or stopped
 
     def finish(self, elapsed: float, cost: float | None) -> None:
         """After solving: a planner that stopped early stopped at its first solution; the
