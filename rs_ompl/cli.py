@@ -70,7 +70,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     print(f"planning {scene.name} with {args.planner} on the {args.space} space for "
           f"{args.time} s ...", file=sys.stderr, flush=True)
     result = plan(scene, args.planner, args.time, args.space, args.seed, not args.no_simplify,
-                  args.resolution, grow_from=args.grow_from)
+                  args.resolution, grow_from=args.grow_from, tight_end=not args.no_tight_end)
     print(f"scene:    {scene.name}")
     print(f"solved:   {result.solved} ({result.reason})")
     if result.solved:
@@ -78,6 +78,15 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         print(f"cusps:    {result.cusps}")
         print(f"states:   {len(result.states)}")
     print(f"time:     {result.planning_time:.2f} s")
+    if "tight_end_poses" in result.stats:
+        st = result.stats
+        shot = st.get("tight_end_shot")
+        print(f"stage:    {st['tight_end_poses']} tight-end poses, {st['tight_end_nodes']} "
+              f"manoeuvre poses in {st['tight_end_time']:.2f} s; exact shot: "
+              + (f"{shot:.2f} m" if shot is not None else "none"))
+    else:
+        print("stage:    not needed (the planner found a solution in its first "
+              "share of the time)" if not args.no_tight_end else "stage:    off")
     print("stats:    " + ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
                                    for k, v in result.stats.items()))
     if args.json:
@@ -86,7 +95,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     if args.plot:
         from .viz import plot_plan
 
-        plot_plan(scene, result, args.plot)
+        plot_plan(scene, result, args.plot, show_tree=args.show_tree)
         print(f"wrote {args.plot}", file=sys.stderr)
     if args.gif:
         if result.solved:
@@ -125,6 +134,10 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--no-simplify", action="store_true")
     q.add_argument("--grow-from", default="auto", choices=("auto", "start", "goal"),
                    help="the end the tree grows from (auto: the one with less clearance)")
+    q.add_argument("--no-tight-end", action="store_true",
+                   help="skip the tight-end stage (manoeuvres out of tight ends)")
+    q.add_argument("--show-tree", action="store_true",
+                   help="with --plot: draw the tight-end stage's manoeuvre trees")
     q.add_argument("--plot", metavar="OUT.png")
     q.add_argument("--gif", metavar="OUT.gif")
     q.add_argument("--json", metavar="OUT.json")

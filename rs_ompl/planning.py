@@ -104,6 +104,9 @@ class PlanResult:
     turning_radius: float
     origin: tuple[float, float] = (0.0, 0.0)
     stats: dict = field(default_factory=dict)
+    # the tight-end stage's manoeuvre trees (when it ran): ``(poses (N, 3), parent (N,))`` each,
+    # poses in the scene file's frame
+    trees: tuple = ()
 
     def edges(self) -> list[Path]:
         """The Reeds-Shepp path of each edge, in the local frame (origin subtracted)."""
@@ -302,8 +305,6 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
                 stage_done = time.perf_counter() - t0
                 starts, goals = _end_poses(stage, ends)
                 _add_ends(ss, si, ompl_space, starts, goals)
-            elif time.perf_counter() - t0 < PROBE_SHARE * float(time_limit):
-                monitor.stop_at = 0.0  # the planner stopped at its first solution: done
         status = ss.solve(_condition(monitor))
         solved = bool(ss.haveSolutionPath())
         exact = bool(ss.haveExactSolutionPath())
@@ -340,11 +341,14 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
         stats.update(motions_checked=validator.motions_checked,
                      motion_poses_checked=validator.poses_checked)
 
+    trees = ()
     if stage is not None:
         stats.update(_stage_stats(stage))
+        trees = tuple((scene.to_file_frame(t.poses), t.parent)
+                      for t in (stage.start_tree, stage.goal_tree) if t.tight)
     r = scene.vehicle.turning_radius
     empty = PlanResult(scene.name, planner, space, False, False, "", math.inf, 0,
-                       np.zeros((0, 3)), (), elapsed, r, scene.origin, stats)
+                       np.zeros((0, 3)), (), elapsed, r, scene.origin, stats, trees)
     if not (exact or shot):
         reason = "approximate solution only" if solved else f"no solution: {status}"
         return _replace(empty, reason=f"{reason} within {time_limit} s")
@@ -366,7 +370,7 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     return PlanResult(scene.name, planner, space, True, True, "exact solution",
                       math.fsum(e.length for e in edges), cusps, states,
                       tuple(tuple(Segment(*s) for s in e.segments) for e in edges), elapsed, r,
-                      scene.origin, stats)
+                      scene.origin, stats, trees)
 
 
 def _run_stage(scene: Scene, planning_world: World, ends, resolution: float,

@@ -27,7 +27,7 @@ import heapq
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -49,7 +49,8 @@ class StageSettings:
     (of six) for a pose to have room; ``max_room``: stop after this many poses with room;
     ``max_nodes``: poses expanded at most; ``time_limit``: seconds for both ends together;
     ``min_move``: shorter free moves are not added; ``cell`` and ``yaw_cell``: the grid
-    (metres, radians) under which two poses count as the same; ``shot_reach``: exact shots are
+    (metres, radians) under which two poses count as the same (``cells``: the cell sizes
+    :func:`grow_refining` tries in turn); ``shot_reach``: exact shots are
     tried only between poses at most this far apart (Reeds-Shepp length); ``max_shots``: shots
     checked at most.
     """
@@ -60,7 +61,8 @@ class StageSettings:
     max_nodes: int = 3000
     time_limit: float = 2.0
     min_move: float = 0.02
-    cell: float = 0.03
+    cell: float = 0.05
+    cells: tuple[float, ...] = (0.05, 0.03)
     yaw_cell: float = math.radians(1.0)
     shot_reach: float = 15.0
     max_shots: int = 300
@@ -190,7 +192,8 @@ def free_share(end, check: MotionCheck, settings: StageSettings, bounds) -> floa
 
 
 def grow(end, checks: Checks, settings: StageSettings,
-         deadline: float | None = None, towards=None) -> ManoeuvreTree:
+         deadline: float | None = None, towards=None,
+         cancelled: Callable[[], bool] | None = None) -> ManoeuvreTree:
     """The manoeuvre tree from ``end`` (see the module docstring); ``deadline`` is a
     ``time.perf_counter()`` value after which the search stops; ``towards``: the other end,
     whose Reeds-Shepp distance (times ``settings.pull``) is added to the search order."""
@@ -208,7 +211,7 @@ def grow(end, checks: Checks, settings: StageSettings,
     room: list[int] = []
     done = set()
     while heap and len(room) < settings.max_room and len(done) < settings.max_nodes \
-            and time.perf_counter() < deadline:
+            and time.perf_counter() < deadline and not (cancelled is not None and cancelled()):
         _, i = heapq.heappop(heap)
         if i in done:
             continue
@@ -235,6 +238,19 @@ def grow(end, checks: Checks, settings: StageSettings,
     return ManoeuvreTree(tuple(end), np.array(poses, dtype=float), np.array(parent, dtype=int),
                          np.array(cost), tuple(room), time.perf_counter() - t0,
                          checks.move.checks + checks.room.checks - checks0)
+
+
+def grow_refining(end, checks: Checks, settings: StageSettings, deadline: float, towards,
+                  cancelled: Callable[[], bool] | None = None) -> ManoeuvreTree:
+    """:func:`grow` on each grid of ``settings.cells`` in turn (coarse first) until one finds
+    a pose with room: a coarse grid merges poses a tight way out needs apart, a fine one
+    spends its node budget close to the end."""
+    tree = None
+    for cell in settings.cells:
+        tree = grow(end, checks, replace(settings, cell=cell), deadline, towards, cancelled)
+        if tree.room:
+            break
+    return tree
 
 
 @dataclass(frozen=True)
@@ -301,12 +317,15 @@ class Stage:
                 + self.goal_tree.chain(self.shot.j)[::-1])
 
 
-def run_stage(start, goal, checks: Checks, settings: StageSettings) -> Stage:
+def run_stage(start, goal, checks: Checks, settings: StageSettings,
+              cancelled: Callable[[], bool] | None = None) -> Stage:
     """Grow both manoeuvre trees (the start end's first) and look for an exact shot, within
-    ``settings.time_limit`` seconds in all."""
+    ``settings.time_limit`` seconds in all; ``cancelled()`` (e.g. Ctrl-C) stops it early."""
     t0 = time.perf_counter()
     deadline = t0 + settings.time_limit
-    a = grow(start, checks, settings, deadline, towards=goal)
-    b = grow(goal, checks, settings, deadline, towards=start)
-    shot = best_shot(a, b, checks.move, settings, deadline) if a.tight or b.tight else None
+    a = grow_refining(start, checks, settings, deadline, goal, cancelled)
+    b = grow_refining(goal, checks, settings, deadline, start, cancelled)
+    shot = None
+    if (a.tight or b.tight) and not (cancelled is not None and cancelled()):
+        shot = best_shot(a, b, checks.move, settings, deadline)
     return Stage(a, b, shot, time.perf_counter() - t0)

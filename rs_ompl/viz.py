@@ -113,13 +113,27 @@ def draw_scene(ax, scene) -> None:
     ax.set_aspect("equal")
 
 
-def plot_plan(scene, result, filename: str, footprints: int = 12) -> None:
-    """Write a PNG of a scene and a plan: path, gears, cusps, footprints along the way."""
+def draw_trees(ax, trees) -> None:
+    """The tight-end stage's manoeuvre trees (``PlanResult.trees``): one line per move,
+    poses with room as green dots."""
+    for poses, parent in trees:
+        for i in range(1, len(poses)):
+            p, q = poses[parent[i]], poses[i]
+            ax.plot([p[0], q[0]], [p[1], q[1]], color="tab:olive", lw=0.5, alpha=0.7, zorder=3)
+        ax.plot(poses[1:, 0], poses[1:, 1], ".", color="tab:olive", ms=1.5, zorder=3)
+
+
+def plot_plan(scene, result, filename: str, footprints: int = 12,
+              show_tree: bool = False) -> None:
+    """Write a PNG of a scene and a plan: path, gears, cusps, footprints along the way;
+    ``show_tree``: also the tight-end stage's manoeuvre trees."""
     from matplotlib.patches import Polygon
 
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(9, 7))
     draw_scene(ax, scene)
+    if show_tree and result.trees:
+        draw_trees(ax, result.trees)
     title = f"{scene.name}: {result.planner} / {result.space}"
     if result.solved:
         draw_paths(ax, result.edges(), scene.origin)
