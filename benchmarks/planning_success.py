@@ -1,12 +1,14 @@
-"""Success rate and median length of RRT* on the bundled scenes and the TPCAP cases.
+"""Success rate, time to first solution, length and cusps of a planner (RRT* by default) on
+the bundled scenes and the TPCAP cases, with both spaces, with and without the tight-end stage.
 
-    python benchmarks/planning_success.py [--time 10] [--seeds 10] [--tpcap-seeds 1]
-        [--planner rrtstar] [--jobs 2] [--only NAME ...] [--out DIR] [--json out.json]
+    python benchmarks/planning_success.py [--time 10] [--seeds 10] [--planner rrtstar]
+        [--spaces geometric ompl] [--stage on off] [--jobs 2] [--only NAME ...]
+        [--out DIR] [--json out.json]
 
 A sweep of the benchmark suite (``rs_ompl.bench``: one fresh process per run, ``--jobs`` at a
-time, resumable under ``--out``): bundled scenes with our space; TPCAP cases
-(``../shared/tpcap`` when present) with both our space and OMPL's ``ReedsSheppStateSpace`` on the
-same world and seeds. Prints a table and writes JSON.
+time, resumable under ``--out``): every bundled scene and TPCAP case (``../shared/tpcap`` when
+present), each space, each stage setting (``on``: ``plan(..., tight_end=True)``, the default;
+``off``: without the stage), seeds 1..``--seeds``. Prints a table and writes JSON.
 """
 
 from __future__ import annotations
@@ -26,61 +28,76 @@ from rs_ompl.cli import bundled_scenes
 TPCAP = Path(__file__).resolve().parent.parent.parent / "shared" / "tpcap"
 
 
+def _rows(records: list[dict]) -> dict:
+    table: dict = {}
+    for r in records:
+        key = (scene_name(r), r["space"], "on" if r.get("tight_end", True) else "off")
+        row = table.setdefault(key, {"runs": 0, "solved": 0, "lengths": [], "cusps": [],
+                                     "first": [], "vertices": [], "stage_time": [],
+                                     "errors": []})
+        row["runs"] += 1
+        if r.get("error"):
+            row["errors"].append(r["error"])
+            print(f"{r['key']}: {r['error']}")
+        if r.get("solved"):
+            row["solved"] += 1
+            row["lengths"].append(r["length"])
+            row["cusps"].append(r["cusps"])
+            if r.get("first_solution_time") is not None:
+                row["first"].append(r["first_solution_time"])
+        if r.get("vertices") is not None:
+            row["vertices"].append(r["vertices"])
+        if r.get("tight_end_time") is not None:
+            row["stage_time"].append(r["tight_end_time"])
+    return table
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--time", type=float, default=10.0)
     ap.add_argument("--seeds", type=int, default=10)
-    ap.add_argument("--tpcap-seeds", type=int, default=1)
     ap.add_argument("--planner", default="rrtstar")
+    ap.add_argument("--spaces", nargs="+", default=["geometric", "ompl"],
+                    choices=["geometric", "ompl"])
+    ap.add_argument("--stage", nargs="+", default=["on", "off"], choices=["on", "off"])
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--only", nargs="*", default=None, help="scene names to run")
     ap.add_argument("--out", default=None, help="sweep folder (default: a temporary one)")
     ap.add_argument("--json", default="benchmarks/results/planning_success.json")
     args = ap.parse_args()
 
-    def chosen(paths):
-        return [str(p) for p in paths if args.only is None or p.stem in args.only]
-
     cases = sorted(TPCAP.glob("Case*.csv"), key=lambda p: int(p.stem[4:])) if TPCAP.is_dir() \
         else []
-    specs = make_specs(chosen(bundled_scenes()), [args.planner], ["geometric"], args.seeds,
-                       args.time)
-    specs += make_specs(chosen(cases), [args.planner], ["geometric", "ompl"],
-                        args.tpcap_seeds, args.time)
+    scenes = [str(p) for p in bundled_scenes() + cases
+              if args.only is None or p.stem in args.only]
+    specs = []
+    for stage in args.stage:
+        specs += make_specs(scenes, [args.planner], args.spaces, args.seeds, args.time,
+                            tight_end=stage == "on")
     with tempfile.TemporaryDirectory() as tmp:
         records = run_sweep(specs, args.out or tmp, args.jobs)
-    table: dict = {}
-    for r in records:
-        row = table.setdefault((scene_name(r), r["space"]),
-                               {"runs": 0, "solved": 0, "lengths": [], "cusps": [],
-                                "vertices": []})
-        row["runs"] += 1
-        if r.get("error"):
-            print(f"{r['key']}: {r['error']}")
-        if r.get("solved"):
-            row["solved"] += 1
-            row["lengths"].append(r["length"])
-            row["cusps"].append(r["cusps"])
-        if r.get("vertices") is not None:
-            row["vertices"].append(r["vertices"])
-    print(f"{args.planner}, {args.time:g} s per run")
-    print(f"{'scene':<22} {'space':<10} {'solved':>8} {'median length':>14} {'median cusps':>13} "
-          f"{'median vertices':>16}")
+    table = _rows(records)
+    print(f"{args.planner}, {args.time:g} s per run, seeds 1-{args.seeds}")
+    print(f"{'scene':<22} {'space':<10} {'stage':<6} {'solved':>8} {'first (s)':>10} "
+          f"{'length':>8} {'cusps':>6} {'vertices':>9}")
     out_rows = []
-    for (name, space), row in table.items():
-        med, cus, ver = (median(row[k]) for k in ("lengths", "cusps", "vertices"))
-        print(f"{name:<22} {space:<10} {row['solved']:>3}/{row['runs']:<4} {med:>14.2f} "
-              f"{cus:>13.1f} {ver:>16.0f}")
-        out_rows.append({"scene": name, "space": space, "runs": row["runs"],
-                         "solved": row["solved"], "median_length": med,
-                         "median_cusps": cus, "median_vertices": ver,
-                         "lengths": row["lengths"]})
+    for (name, space, stage), row in table.items():
+        first, med, cus, ver = (median(row[k]) for k in ("first", "lengths", "cusps",
+                                                          "vertices"))
+        print(f"{name:<22} {space:<10} {stage:<6} {row['solved']:>3}/{row['runs']:<4} "
+              f"{first:>10.2f} {med:>8.2f} {cus:>6.1f} {ver:>9.0f}")
+        out_rows.append({"scene": name, "space": space, "stage": stage, "runs": row["runs"],
+                         "solved": row["solved"], "median_first_solution_time": first,
+                         "median_length": med, "median_cusps": cus, "median_vertices": ver,
+                         "median_stage_time": median(row["stage_time"]),
+                         "lengths": row["lengths"], "first_solution_times": row["first"],
+                         "cusps": row["cusps"], "errors": row["errors"]})
     os.makedirs(os.path.dirname(args.json) or ".", exist_ok=True)
     with open(args.json, "w") as fh:
         json.dump({"planner": args.planner, "time": args.time, "seeds": args.seeds,
-                   "tpcap_seeds": args.tpcap_seeds, "machine": platform.platform(),
-                   "cpus": os.cpu_count(), "date": time.strftime("%Y-%m-%d"),
-                   "rows": out_rows}, fh, indent=2)
+                   "spaces": args.spaces, "stage": args.stage, "jobs": args.jobs,
+                   "machine": platform.platform(), "cpus": os.cpu_count(),
+                   "date": time.strftime("%Y-%m-%d %H:%M"), "rows": out_rows}, fh, indent=2)
     print(f"wrote {args.json}")
 
 

@@ -35,7 +35,7 @@ SIMPLIFY_SHARE = 0.1
 # checks its manoeuvres at this resolution (metres of body motion between checked footprints,
 # padding half of it): the ways out of the tightest slots pass closer to the walls than the
 # planner's padding.
-STAGE_SHARE = 0.4
+STAGE_SHARE = 0.6
 # Before the stage, the planner tries alone for this share of the time limit; the stage runs
 # only when that finds no exact solution (easy scenes never pay for it).
 PROBE_SHARE = 0.1

@@ -62,15 +62,17 @@ class StageSettings:
     time_limit: float = 2.0
     min_move: float = 0.02
     cell: float = 0.05
-    cells: tuple[float, ...] = (0.05, 0.03)
+    cells: tuple[tuple[float, float], ...] = ((0.1, math.radians(3.0)),
+                                              (0.05, math.radians(1.5)),
+                                              (0.04, math.radians(1.0)))
     yaw_cell: float = math.radians(1.0)
     shot_reach: float = 15.0
     max_shots: int = 300
     short_moves: tuple[float, ...] = (0.05, 0.15, 0.4, 1.0)
-    pull: float = 1.0
+    pull: float = 0.0
     gate_shots: int = 40
     gate_share: float = 0.05
-    max_move: float = 1.0
+    max_move: float = 0.5
 
 
 @dataclass(frozen=True, eq=False)
@@ -149,12 +151,17 @@ def _key(pose, settings: StageSettings) -> tuple[int, int, int]:
 
 def _moves(checks: Checks, pose, settings: StageSettings):
     """Free moves from ``pose`` (successor pose, length) and how many primitives are free over
-    the whole reach for the planner (its padded world)."""
+    the whole reach for the planner (its padded world).
+
+    A move is certified free by either check: the planner's (cheap, coarse, padded by half its
+    resolution) or the fine one; both are conservative for the true footprint, so the fine
+    check runs only where the planner's stops short."""
     moves, free = [], 0
     for steer, gear in PRIMITIVES:
-        extent = checks.move.free_extent(pose, steer, gear, settings.max_move)
-        if extent >= settings.max_move and checks.room.free_extent(
-                pose, steer, gear, settings.reach) >= settings.reach:
+        extent = checks.room.free_extent(pose, steer, gear, settings.max_move)
+        if extent < settings.max_move:
+            extent = max(extent, checks.move.free_extent(pose, steer, gear, settings.max_move))
+        elif checks.room.free_extent(pose, steer, gear, settings.reach) >= settings.reach:
             free += 1
         for length in (extent, *(m for m in settings.short_moves if m < extent)):
             if length >= settings.min_move:
@@ -246,8 +253,9 @@ def grow_refining(end, checks: Checks, settings: StageSettings, deadline: float,
     a pose with room: a coarse grid merges poses a tight way out needs apart, a fine one
     spends its node budget close to the end."""
     tree = None
-    for cell in settings.cells:
-        tree = grow(end, checks, replace(settings, cell=cell), deadline, towards, cancelled)
+    for cell, yaw_cell in settings.cells:
+        tree = grow(end, checks, replace(settings, cell=cell, yaw_cell=yaw_cell), deadline,
+                    towards, cancelled)
         if tree.room:
             break
     return tree
@@ -263,13 +271,14 @@ class Shot:
     length: float
 
 
-def best_shot(a: ManoeuvreTree, b: ManoeuvreTree, check: MotionCheck,
+def best_shot(a: ManoeuvreTree, b: ManoeuvreTree, checks: Checks,
               settings: StageSettings, deadline: float) -> Shot | None:
     """The shortest free complete path made of a manoeuvre of ``a``, one exact Reeds-Shepp
     shot, and a manoeuvre of ``b`` (driven backwards), trying the shots from every pose of
     ``a`` to the end and the room poses of ``b`` and from the room poses of ``a`` to every pose
-    of ``b``, shortest total first; ``None`` when none of the first ``max_shots`` is free."""
-    r = check.radius
+    of ``b``, shortest total first; ``None`` when none of the first ``max_shots`` is free
+    (by the planner's check or, where that fails, the fine one)."""
+    r = checks.move.radius
     pairs = {(i, j) for i in range(len(a.poses)) for j in (0, *b.room)}
     pairs |= {(i, j) for i in (0, *a.room) for j in range(len(b.poses))}
     candidates = []
@@ -290,7 +299,7 @@ def best_shot(a: ManoeuvreTree, b: ManoeuvreTree, check: MotionCheck,
         if path.length > settings.shot_reach or (best is not None and total >= best.length):
             continue
         tried += 1
-        if check.path_free(path):
+        if checks.room.path_free(path) or checks.move.path_free(path):
             best = Shot(i, j, float(total))
     return best
 
@@ -327,5 +336,5 @@ def run_stage(start, goal, checks: Checks, settings: StageSettings,
     b = grow_refining(goal, checks, settings, deadline, start, cancelled)
     shot = None
     if (a.tight or b.tight) and not (cancelled is not None and cancelled()):
-        shot = best_shot(a, b, checks.move, settings, deadline)
+        shot = best_shot(a, b, checks, settings, deadline)
     return Stage(a, b, shot, time.perf_counter() - t0)

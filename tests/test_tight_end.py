@@ -111,12 +111,12 @@ def test_best_shot_is_the_exact_curve_when_free():
     a = ManoeuvreTree(scene.start, np.array([scene.start]), np.array([-1]), np.zeros(1),
                       (), 0.0, 0)
     b = ManoeuvreTree(near, np.array([near]), np.array([-1]), np.zeros(1), (), 0.0, 0)
-    shot = best_shot(a, b, checks.move, s, math.inf)
+    shot = best_shot(a, b, checks, s, math.inf)
     assert shot is not None
     assert shot.length == pytest.approx(shortest_path(scene.start, near, 3.0).length)
     far = ManoeuvreTree((-15.0, 0, 0), np.array([(-15.0, 0, 0)]), np.array([-1]), np.zeros(1),
                         (), 0.0, 0)
-    assert best_shot(a, far, checks.move, StageSettings(reach=4.5, shot_reach=10.0),
+    assert best_shot(a, far, checks, StageSettings(reach=4.5, shot_reach=10.0),
                      math.inf) is None  # too far for a shot
 
 

@@ -21,6 +21,7 @@ class RunSpec:
     seed: int
     time_limit: float
     resolution: float = 0.1
+    tight_end: bool = True  # plan(..., tight_end=): the tight-end stage on or off
 
     @property
     def scene_stem(self) -> str:
@@ -31,7 +32,7 @@ class RunSpec:
     def key(self) -> str:
         """A file-name-safe identity of the run (used to resume sweeps)."""
         return (f"{self.scene_stem}__{self.planner}__{self.space}"
-                f"__t{self.time_limit:g}__s{self.seed}")
+                f"__t{self.time_limit:g}__s{self.seed}" + ("" if self.tight_end else "__nostage"))
 
 
 def execute(spec: RunSpec) -> dict:
@@ -43,7 +44,8 @@ def execute(spec: RunSpec) -> dict:
 
     scene = load_any(spec.scene)
     result = plan(scene, spec.planner, spec.time_limit, spec.space, spec.seed,
-                  resolution=spec.resolution, progress_interval=PROGRESS_INTERVAL)
+                  resolution=spec.resolution, progress_interval=PROGRESS_INTERVAL,
+                  tight_end=spec.tight_end)
     stats = dict(result.stats)
     peak_kib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     return {

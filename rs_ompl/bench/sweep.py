@@ -20,9 +20,9 @@ from .runs import RunSpec, execute_in_subprocess
 
 
 def make_specs(scenes, planners, spaces, seeds: int, time_limit: float,
-               resolution: float = 0.1) -> list[RunSpec]:
+               resolution: float = 0.1, tight_end: bool = True) -> list[RunSpec]:
     """The full product, seeds numbered 1..``seeds`` (the same seeds for every space)."""
-    return [RunSpec(str(scene), planner, space, seed, float(time_limit), resolution)
+    return [RunSpec(str(scene), planner, space, seed, float(time_limit), resolution, tight_end)
             for scene, planner, space, seed in itertools.product(
                 scenes, planners, spaces, range(1, seeds + 1))]
 
