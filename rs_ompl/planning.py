@@ -159,6 +159,28 @@ def check_problem(scene: Scene, world: World, planning_world: World | None = Non
                          f"fit in the bounds ({xmax - xmin} x {ymax - ymin} m)")
 
 
+# Most poses one motion check may sample (the final re-check at a quarter of the path step):
+# each costs ~0.2 kB in the checks, so this bounds a check to a few hundred MB.
+MAX_POSES_PER_MOTION = 1_000_000
+
+
+def check_sampling(scene: Scene, resolution: float) -> None:
+    """Refuse a resolution or turning radius whose motion checks would sample more than
+    ``MAX_POSES_PER_MOTION`` poses on an edge across the bounds (tiny resolutions or radii
+    otherwise allocate tens of GiB in ``Path.sample``)."""
+    r = scene.vehicle.turning_radius
+    step = path_step(scene.vehicle, resolution) / 4.0
+    xmin, xmax, ymin, ymax = scene.bounds
+    across = math.hypot(xmax - xmin, ymax - ymin) + 2.0 * math.pi * r
+    poses = across / step
+    if not poses <= MAX_POSES_PER_MOTION:
+        raise ValueError(
+            f"resolution {resolution:g} m with turning radius {r:g} m: checking a motion across "
+            f"the bounds would sample {poses:.3g} poses (step {step:.3g} m; at most "
+            f"{MAX_POSES_PER_MOTION:.0e}); use a coarser resolution, a larger radius (smaller "
+            "max_steer) or smaller bounds")
+
+
 def _make_space(kind: str, scene: Scene):
     r = scene.vehicle.turning_radius
     space = GeometricReedsSheppStateSpace(r) if kind == "geometric" else ob.ReedsSheppStateSpace(r)
@@ -233,6 +255,7 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
         raise ValueError(f"grow_from must be one of {GROW_FROM}, got {grow_from!r}")
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 1):
         raise ValueError(f"seed must be a positive integer (OMPL's rule), got {seed!r}")
+    check_sampling(scene, resolution)
     world = World(scene)  # the true footprint: problem checks and the final re-check
     planning_world = World(scene, padding=0.5 * resolution)  # conservative discrete checks
     check_problem(scene, world, planning_world)

@@ -28,12 +28,13 @@ def _prism(triangle: np.ndarray) -> fcl.Convex:
 def obstacle_geometries(obstacle) -> list[tuple[object, fcl.Transform]]:
     """FCL geometries (with their transforms) that make up one obstacle.
 
-    Polygons become solid triangular prisms (ear clipping, so concave polygons are exact);
+    Polygons become solid triangular prisms (earcut triangles, so concave polygons are
+    exact);
     boxes are FCL boxes; meshes are BVH surface models.
     """
     if isinstance(obstacle, PolygonObstacle):
         v = obstacle.vertices
-        return [(_prism(v[list(tri)]), fcl.Transform()) for tri in triangulate(v)]
+        return [(_prism(tri), fcl.Transform()) for tri in triangulate(v)]
     if isinstance(obstacle, BoxObstacle):
         q = np.array([math.cos(obstacle.yaw / 2), 0.0, 0.0, math.sin(obstacle.yaw / 2)])
         box = fcl.Box(obstacle.size[0], obstacle.size[1], 2 * _PRISM_HALF_HEIGHT)

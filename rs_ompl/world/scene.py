@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path as FilePath
 
 import numpy as np
 
-from .polygon import convex_hull, is_simple, signed_area
+from .polygon import convex_hull, signed_area, simplicity_problem
 from .vehicle import Vehicle
 
 TPCAP_VEHICLE = {"wheelbase": 2.8, "front_overhang": 0.96, "rear_overhang": 0.929,
@@ -24,6 +25,13 @@ TPCAP_VEHICLE = {"wheelbase": 2.8, "front_overhang": 0.96, "rear_overhang": 0.92
 TPCAP_MARGIN = 3.0
 # Coordinates beyond this (metres) move the local origin to the start position.
 FAR = 1e4
+# Largest magnitude (metres) of a coordinate in a scene file: a double still resolves 2e-6 m
+# there, so the local frame keeps micrometres.
+COORD_LIMIT = 1e10
+# Largest distance (metres) of bounds, obstacle points and mesh vertices from the local origin.
+# FCL squares coordinates: near 1e154 they overflow and it segfaults; 1e6 m (1000 km) is far
+# beyond any parking scene and keeps every product finite.
+EXTENT_LIMIT = 1e6
 
 
 class SceneError(ValueError):
@@ -97,19 +105,42 @@ class Scene:
 # --- validation helpers -------------------------------------------------------------------
 
 
-def _number(value, where: str) -> float:
+def _number(value, where: str, limit: float = COORD_LIMIT) -> float:
+    """A finite number of magnitude at most ``limit``."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise SceneError(f"{where}: must be a number, got {value!r}")
-    f = float(value)
+        raise SceneError(f"{where}: must be a number, got {_short(value)}")
+    try:
+        f = float(value)
+    except OverflowError:  # an integer beyond the float range, e.g. 10**400
+        raise SceneError(f"{where}: must be finite, got an integer of {len(str(value))} "
+                         "digits") from None
     if not math.isfinite(f):
         raise SceneError(f"{where}: must be finite, got {value!r}")
+    if abs(f) > limit:
+        raise SceneError(f"{where}: must be at most {limit:g} in magnitude, got {f:g}")
     return f
+
+
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _check_extent(values: np.ndarray, where: str) -> None:
+    """Local-frame coordinates must lie within ``EXTENT_LIMIT`` of the origin (for FCL)."""
+    values = np.asarray(values, dtype=float)
+    if values.size and not np.isfinite(values).all():
+        raise SceneError(f"{where}: coordinates must be finite")
+    if values.size and np.abs(values).max() > EXTENT_LIMIT:
+        raise SceneError(f"{where}: lies {np.abs(values).max():g} m from the scene's local "
+                         f"origin; at most {EXTENT_LIMIT:g} m is supported")
 
 
 def _pose(value, where: str) -> tuple[float, float, float]:
     if not isinstance(value, (list, tuple)) or len(value) != 3:
         raise SceneError(f"{where}: must be [x, y, yaw], got {value!r}")
-    x, y, yaw = (_number(v, f"{where}[{i}]") for i, v in enumerate(value))
+    x, y, yaw = (_number(v, f"{where}[{i}]", math.inf if i == 2 else COORD_LIMIT)
+                 for i, v in enumerate(value))
     return x, y, math.remainder(yaw, 2 * math.pi)
 
 
@@ -127,12 +158,14 @@ def _points(value, where: str, dims: int = 2) -> np.ndarray:
 def _polygon(vertices: np.ndarray, where: str, origin=(0.0, 0.0)) -> PolygonObstacle:
     """A validated polygon obstacle, moved into the local frame first (for precision)."""
     vertices = vertices - np.asarray(origin)
+    _check_extent(vertices, where)
     if len(vertices) > 3 and np.array_equal(vertices[0], vertices[-1]):
         vertices = vertices[:-1]  # a closing repeat of the first vertex
     if len(vertices) < 3 or abs(signed_area(vertices)) <= 1e-12:
         raise SceneError(f"{where}: polygon has no area")
-    if not is_simple(vertices):
-        raise SceneError(f"{where}: polygon edges cross (it must be simple)")
+    problem = simplicity_problem(vertices)
+    if problem:
+        raise SceneError(f"{where}: polygon edges cross or touch (it must be simple): {problem}")
     return PolygonObstacle(vertices)
 
 
@@ -173,6 +206,9 @@ def _obstacle(value, where: str, folder: FilePath, origin: tuple[float, float]):
     if kind == "box":
         if not isinstance(spec, dict):
             raise SceneError(f"{where}.box: must be an object")
+        extra = set(spec) - {"center", "size", "yaw"}
+        if extra:
+            raise SceneError(f"{where}.box: unknown field(s) {sorted(extra)}")
         c = spec.get("center")
         s = spec.get("size")
         if not isinstance(c, (list, tuple)) or len(c) != 2:
@@ -183,8 +219,10 @@ def _obstacle(value, where: str, folder: FilePath, origin: tuple[float, float]):
         size = tuple(_number(v, f"{where}.box.size[{i}]") for i, v in enumerate(s))
         if min(size) <= 0:
             raise SceneError(f"{where}.box.size: must be positive, got {list(size)}")
-        return BoxObstacle((center[0] - origin[0], center[1] - origin[1]), size,
-                           _number(spec.get("yaw", 0.0), f"{where}.box.yaw"))
+        box = BoxObstacle((center[0] - origin[0], center[1] - origin[1]), size,
+                          _number(spec.get("yaw", 0.0), f"{where}.box.yaw", math.inf))
+        _check_extent(box.outline(), f"{where}.box")
+        return box
     if kind == "mesh":
         if not isinstance(spec, str):
             raise SceneError(f"{where}.mesh: must be a file name")
@@ -194,12 +232,15 @@ def _obstacle(value, where: str, folder: FilePath, origin: tuple[float, float]):
         import trimesh
 
         try:
-            mesh = trimesh.load(str(path), force="mesh")
+            with warnings.catch_warnings():  # absurd vertices warn in merging; refused below
+                warnings.simplefilter("ignore", RuntimeWarning)
+                mesh = trimesh.load(str(path), force="mesh")
         except Exception as exc:  # trimesh raises many kinds
             raise SceneError(f"{where}.mesh: cannot load {path}: {exc}") from None
         if len(mesh.faces) == 0:
             raise SceneError(f"{where}.mesh: {path} has no triangles")
         vertices = np.asarray(mesh.vertices, float) - np.array([origin[0], origin[1], 0.0])
+        _check_extent(vertices, f"{where}.mesh ({path.name})")
         return MeshObstacle(vertices, np.asarray(mesh.faces, np.int64), str(path))
     raise SceneError(f"{where}: unknown obstacle kind {kind!r} (polygon, box or mesh)")
 
@@ -242,8 +283,10 @@ def scene_from_dict(data: dict, folder: FilePath | str = ".", source: str = "") 
     folder = FilePath(folder)
     start = _pose(data["start"], "scene.start")
     ox, oy = origin = _origin(start)
+    bounds = (xmin - ox, xmax - ox, ymin - oy, ymax - oy)
+    _check_extent(bounds, "scene.bounds")
     return Scene(
-        name=name, bounds=(xmin - ox, xmax - ox, ymin - oy, ymax - oy),
+        name=name, bounds=bounds,
         vehicle=_vehicle(data["vehicle"], "scene.vehicle"),
         start=_to_local(start, origin), goal=_to_local(_pose(data["goal"], "scene.goal"), origin),
         obstacles=tuple(_obstacle(o, f"scene.obstacles[{i}]", folder, origin)
@@ -280,9 +323,15 @@ def load_tpcap(path, max_steer: float = 0.75) -> Scene:
         raise SceneError(f"{path}: not a list of numbers: {exc}") from None
     if len(v) < 7 or not all(math.isfinite(t) for t in v):
         raise SceneError(f"{path}: too short or non-finite values")
+    if max(abs(t) for t in v) > COORD_LIMIT:
+        raise SceneError(f"{path}: values must be at most {COORD_LIMIT:g} in magnitude")
     n = int(v[6])
     if n < 0 or v[6] != n or len(v) < 7 + n:
         raise SceneError(f"{path}: bad obstacle count {v[6]}")
+    for i, c in enumerate(v[7:7 + n]):
+        if c != int(c) or c < 3:
+            raise SceneError(f"{path}: obstacle {i}: vertex count must be an integer >= 3, "
+                             f"got {c:g}")
     counts = [int(c) for c in v[7:7 + n]]
     if len(v) != 7 + n + 2 * sum(counts):
         raise SceneError(f"{path}: expected {7 + n + 2 * sum(counts)} values, got {len(v)}")
@@ -299,6 +348,7 @@ def load_tpcap(path, max_steer: float = 0.75) -> Scene:
     allpts = np.vstack([np.array([start[:2], goal[:2]])] + [o.vertices for o in obstacles])
     lo = allpts.min(axis=0) - TPCAP_MARGIN
     hi = allpts.max(axis=0) + TPCAP_MARGIN
+    _check_extent([lo, hi], f"{path.name}: goal")
     vehicle = Vehicle.from_max_steer(max_steer=max_steer, **TPCAP_VEHICLE)
     return Scene(name=path.stem, bounds=(lo[0], hi[0], lo[1], hi[1]), vehicle=vehicle,
                  start=start, goal=goal, obstacles=tuple(obstacles),
