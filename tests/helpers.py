@@ -77,3 +77,81 @@ def border_goals(rng: np.random.Generator, n: int) -> np.ndarray:
             pose = advance(pose, Segment(steer, gear, float(length)), float(length), 1.0)
         rows.append((pose[0], pose[1], math.remainder(pose[2], 2 * math.pi)))
     return np.array(rows)
+
+
+def near_duplicate_pairs(rng: np.random.Generator, n: int, radius: float = 1.0,
+                         max_coord: float = 1e6, d_range: tuple = (1e-12, 1e-2)):
+    """Nearly identical start/goal pairs, as a planner produces them, with rounding noise.
+
+    Starts lie anywhere within ``max_coord`` with any heading (a third of them within 1e-9 of
+    0, +-pi/2 or +-pi); each goal is its start moved by ``d`` turning radii (log-uniform in
+    ``d_range``) in a random direction of the start's frame and turned by up to ``d`` radians
+    (a quarter exactly straight ahead or with the same heading), then rounded to float64 in
+    the world frame: the offsets carry the noise of the large coordinates.
+    """
+    start = np.column_stack([rng.uniform(-max_coord, max_coord, (n, 2)),
+                             rng.uniform(-math.pi, math.pi, n)])
+    special = rng.random(n) < 1 / 3
+    base = rng.choice([0.0, math.pi / 2, -math.pi / 2, math.pi, -math.pi], n)
+    start[special, 2] = base[special] + rng.uniform(-1e-9, 1e-9, special.sum())
+    d = radius * np.exp(rng.uniform(*np.log(d_range), n))
+    ang = rng.uniform(-math.pi, math.pi, n)
+    kind = rng.integers(0, 4, n)  # 0: general, 1: straight ahead, 2: same heading, 3: turn only
+    ang[kind == 1] = 0.0
+    local = np.column_stack([d * np.cos(ang), d * np.sin(ang),
+                             rng.uniform(-1, 1, n) * d / radius])
+    local[kind == 2, 2] = 0.0
+    local[kind == 3, :2] *= rng.uniform(0, 1e-3, ((kind == 3).sum(), 1))
+    c, s = np.cos(start[:, 2]), np.sin(start[:, 2])
+    goal = np.column_stack([start[:, 0] + c * local[:, 0] - s * local[:, 1],
+                            start[:, 1] + s * local[:, 0] + c * local[:, 1],
+                            start[:, 2] + local[:, 2]])
+    return start, goal
+
+
+def mp_end_error(path, digits: int = 40) -> float:
+    """Distance between a path's end and its goal, integrated in ``digits``-digit arithmetic.
+
+    Independent of the library's integrators (``Path.advance``, ``Path.sample``): each arc is
+    applied as its chord, ``2 r sin(ds / 2r)`` along the mean heading, from the exact float
+    start. Returns ``max(position error, turning radius * heading error)`` in metres.
+    """
+    import mpmath
+
+    ctx = mpmath.mp.clone() if hasattr(mpmath.mp, "clone") else mpmath.mp
+    ctx.dps = digits
+    x, y, h = (ctx.mpf(v) for v in path.start)
+    r = ctx.mpf(path.turning_radius)
+    for seg in path.segments:
+        ds = ctx.mpf(seg.length) * seg.gear
+        k = {"L": 1, "S": 0, "R": -1}[seg.steer]
+        if k == 0:
+            chord, turn = ds, ctx.mpf(0)
+        else:
+            turn = k * ds / r
+            chord = 2 * r * ctx.sin(turn / 2) * k
+        x += chord * ctx.cos(h + turn / 2)
+        y += chord * ctx.sin(h + turn / 2)
+        h += turn
+    gx, gy, gh = (ctx.mpf(v) for v in path.goal)
+    dh = h - gh
+    dh = abs(dh - 2 * ctx.pi * ctx.floor(dh / (2 * ctx.pi) + ctx.mpf(0.5)))
+    return float(max(ctx.sqrt((x - gx) ** 2 + (y - gy) ** 2), r * dh))
+
+
+def tie_pairs() -> list[tuple[tuple, tuple, float]]:
+    """Pairs where two or more words have the same length, in world frames with noise-free
+    and noisy starts: lateral shifts (goal beside the start, same heading), heading flips of
+    pi (goal turned around on the spot or beside), and the kappa = 0 family (a goal behind
+    on the start's circle with the heading turned the other way)."""
+    cases = []
+    for start in ((0.0, 0.0, 0.0), (12.5, -3.25, 0.7), (-4e5, 2e5, -2.9)):
+        c, s = math.cos(start[2]), math.sin(start[2])
+        for r in (1.0, 2.5):
+            locals_ = [(0.0, w * r, 0.0) for w in (0.5, 1.0, 2.0, -1.5)]  # lateral shifts
+            locals_ += [(0.0, 0.0, math.pi), (0.0, 1.0 * r, math.pi), (1.0 * r, 0.0, math.pi)]
+            locals_ += [(0.0, 0.0, math.pi / 2), (-0.4 * r, -0.4 * r, -3.0)]  # kappa = 0
+            for lx, ly, lh in locals_:
+                goal = (start[0] + c * lx - s * ly, start[1] + s * lx + c * ly, start[2] + lh)
+                cases.append((start, goal, r))
+    return cases

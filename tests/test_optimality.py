@@ -11,6 +11,16 @@ from rs_ompl.rs import exhaustive
 
 
 def _check(starts, goals, radius, with_ompl=True):
+    starts = np.broadcast_to(starts, goals.shape)
+    # Goals within 1e-2 radii: the float64 reference and OMPL round the circle centres by
+    # ~1e-16 / distance radians there, so a sample of them is judged in 40 digits instead.
+    near = np.hypot(*(goals[:, :2] - starts[:, :2]).T) < 1e-2 * radius
+    if near.any():
+        idx = np.flatnonzero(near)[::5]
+        ours = rs_ompl.distances(starts[idx], goals[idx], radius)
+        ref = exhaustive.lengths(starts[idx], goals[idx], radius, digits=40)
+        assert (np.abs(ours - ref) <= 1e-14 * radius + 1e-12 * ref).all()
+    starts, goals = starts[~near], goals[~near]
     ours = rs_ompl.distances(starts, goals, radius)
     ref = exhaustive.lengths(starts, goals, radius)
     assert np.isfinite(ref).all()
@@ -19,7 +29,7 @@ def _check(starts, goals, radius, with_ompl=True):
     assert (err <= 1e-9 * np.maximum(1.0, ref)).all(), (starts[worst % len(starts)],
                                                         goals[worst], ours[worst], ref[worst])
     if with_ompl:
-        theirs = ompl_distances(np.broadcast_to(starts, goals.shape), goals, radius)
+        theirs = ompl_distances(starts, goals, radius)
         rel = np.abs(ours - theirs) / np.maximum(1.0, theirs)
         assert (rel <= 1e-6).all(), goals[int(np.argmax(rel))]
     return ours
@@ -49,14 +59,16 @@ def test_structured_goals_radius_and_offset_start():
 
 
 def test_family_borders():
-    # Goals reached by words with vanishing or special pieces; OMPL's own tolerance (1e-6 on
-    # segment lengths) makes it return lengths up to ~4e-6 too long near such goals, so there
-    # the check is that we are never longer than OMPL.
+    # Goals reached by words with vanishing or special pieces. OMPL's own tolerance (1e-6 on
+    # segment lengths) and its rounding of the circle centres make it return lengths up to
+    # ~4e-6 too long, and up to ~1e-7 too short for tiny goals (words that miss the goal):
+    # against OMPL the check is only that we never take a detour (a loop costs ~1 radius).
     goals = border_goals(np.random.default_rng(7), 5000)
     starts = np.zeros((1, 3))
-    ours = _check(starts, goals, 1.0, with_ompl=False)
+    _check(starts, goals, 1.0, with_ompl=False)
+    ours = rs_ompl.distances(starts, goals, 1.0)
     theirs = ompl_distances(np.zeros_like(goals), goals, 1.0)
-    assert (ours <= theirs + 1e-9 * np.maximum(1.0, theirs)).all()
+    assert (ours <= theirs + 1e-6).all()
 
 
 def test_scalar_and_batch_agree():

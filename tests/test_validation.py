@@ -61,7 +61,7 @@ def test_broadcasting_shapes():
     single = rs_ompl.distances((0, 0, 0), goals)
     assert single.shape == (2,)
     assert rs_ompl.distances(goals, (0, 0, 0)) == pytest.approx(single, rel=1e-12)
-    assert rs_ompl.distances((0, 0, 0), (1, 2, 0.3)).shape == (1,)
+    assert rs_ompl.distances((0, 0, 0), (1, 2, 0.3)).shape == ()
 
 
 def test_sample_and_pose_at_errors():

@@ -10,6 +10,7 @@ pair solve it once (OMPL's own ``ReedsSheppStateSpace`` solves it 2-3 times per 
 from __future__ import annotations
 
 import math
+import sys
 from collections import OrderedDict
 
 from ..rs.geometric import distance_one as _distance_kernel
@@ -35,6 +36,37 @@ class GeometricReedsSheppStateSpace(ob.SE2StateSpace):
         self.interpolate_calls = 0
         self.solves = 0
 
+    def getMaximumExtent(self) -> float:  # noqa: N802 - OMPL's name
+        """An upper bound of the distance between two states in the bounds (metres).
+
+        OMPL's SE(2) extent (the bounds' diagonal and pi) can be shorter than a Reeds-Shepp
+        path; the path R S R between any two poses is at most ``D + 2 r`` straight and two arcs
+        under a full turn each, so ``D + (2 + 4 pi) r`` bounds the optimum (D: the diagonal).
+        """
+        b = self.getBounds()
+        diagonal = math.hypot(b.high[0] - b.low[0], b.high[1] - b.low[1])
+        return diagonal + (2.0 + 4.0 * math.pi) * self.turning_radius
+
+    def sanityChecks(self) -> None:  # noqa: N802 - OMPL's name
+        """OMPL's checks of the space, all of them, interpolation included.
+
+        The tolerance is not float epsilon: the exact Reeds-Shepp distance grows like the
+        square root of a sideways offset, so two states that agree to rounding (1e-16 of the
+        bounds) are ~1e-7 apart. ``20 sqrt(eps * extent * r)`` covers that and nothing more
+        (OMPL's own ReedsSheppStateSpace skips the interpolation checks and uses 0.1).
+        """
+        eps = sys.float_info.epsilon
+        tol = 20.0 * math.sqrt(eps * max(1.0, self.getMaximumExtent()) * self.turning_radius)
+        # Boost.Python routes the C++ call back to this override while it exists on the class,
+        # so it is taken off for the duration of the call (a diagnostic, not thread-safe).
+        cls = GeometricReedsSheppStateSpace
+        override = cls.__dict__["sanityChecks"]
+        del cls.sanityChecks
+        try:
+            ob.SE2StateSpace.sanityChecks(self, eps, tol, 0xFFFFFFFF)
+        finally:
+            cls.sanityChecks = override
+
     @staticmethod
     def pose(state) -> tuple[float, float, float]:
         """``(x, y, yaw)`` of an SE(2) state."""
@@ -49,10 +81,13 @@ class GeometricReedsSheppStateSpace(ob.SE2StateSpace):
             return hit
         self.solves += 1
         path = shortest_path(key[:3], key[3:], self.turning_radius)
+        self._remember(key, path)
+        return path
+
+    def _remember(self, key: tuple, path: Path) -> None:
         self._cache[key] = path
         if len(self._cache) > self._cache_size:
             self._cache.popitem(last=False)
-        return path
 
     def distance(self, s1, s2) -> float:
         # The compiled kernel is cheaper than a cache lookup, so distances are not cached; OMPL
@@ -72,6 +107,11 @@ class GeometricReedsSheppStateSpace(ob.SE2StateSpace):
             x, y, yaw = path.pose_at(t * path.length)
             if yaw >= math.pi:  # OMPL's SO(2) range is [-pi, pi), ours (-pi, pi]
                 yaw -= 2.0 * math.pi
+            # Remember the rest of this curve from the new state: where words tie, a later
+            # interpolation from it towards s2 continues along the same curve (OMPL's path
+            # subdivision and sanityChecks rely on that) rather than another word as short.
+            self._remember((x, y, yaw, s2.getX(), s2.getY(), s2.getYaw()),
+                           path.rest(t * path.length))
         state.setX(x)
         state.setY(y)
         state.setYaw(yaw)

@@ -32,20 +32,26 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .angles import wrap_angle
+from .domain import MAX_ABS_COORD, MAX_ABS_YAW, MAX_RADIUS, MAX_REACH, MIN_RADIUS
 from .symmetry import reduce_to_q1
 
 TWO_PI = 2.0 * math.pi
 HALF_PI = 0.5 * math.pi
-# Feasibility tolerance at family borders, relative to the border value (unit radius): a
-# candidate whose existence condition (say d^2 >= 4) fails by less than this fraction, a few
-# times the rounding error of d^2, is clamped onto the border instead of being dropped, so no
-# goal on a border falls into a gap between two families. Kept this small so that clamping
-# moves the end by no more than rounding does, even for goals 1e-7 from the start.
-FEAS = 1e-15
-# A wrapped angle this close to 2 pi is a rounding artefact of an angle that is really 0.
-ANGLE_TOL = 1e-12
-# Tolerance on the Table III theta intervals (radians).
-THETA_TOL = 1e-9
+EPS = 2.220446049250313e-16
+# Feasibility tolerance at family borders, relative to the magnitude of the terms whose
+# difference decides existence (say q = d^2 - 4 = X^2 + Y (Y - 4) >= 0, computed without
+# cancellation from the small centre vector (X, Y)): a few times the rounding error of q. A
+# candidate that fails its condition by less is clamped onto the border (its end moves by
+# about the rounding error of q), so no goal on a border falls into a gap between families.
+FEAS = 8.0 * EPS
+# Symmetric acceptance of arc angles (radians): an arc computed in [-ANGLE_TOL, 0) is an arc
+# of 0 that rounding pushed below, and becomes 0 instead of a full turn. The arcs are sums of
+# at most four angles of size < 2 pi, each accurate to an ulp, because the centre vectors are
+# formed without cancellation (see solve_q1): their rounding is ~1e-15 rad whatever the
+# distance between the poses, so an absolute tolerance is the scale-aware one here. Clamping
+# moves the end by at most ANGLE_TOL turning radii.
+ANGLE_TOL = 2e-15
 
 # (steer, gear) of each type, ids as in the module docstring (index 0 unused).
 PATTERNS = (
@@ -97,32 +103,35 @@ INF = math.inf
 
 @njit(cache=True, inline="always")
 def _wrap(a: float) -> float:
-    """An arc angle in ``[0, 2 pi)``; rounding noise just below 2 pi becomes 0.
+    """An arc angle in ``[0, 2 pi)``; an angle in ``[-ANGLE_TOL, 0)`` is rounding: it becomes 0.
 
     The arguments here are sums of a few angles (|a| < 5 pi), so shifting by 2 pi is exact
     enough and much cheaper than a floating-point remainder.
     """
-    while a < 0.0:
-        a += TWO_PI
-    while a >= TWO_PI:
+    while a >= TWO_PI - ANGLE_TOL:
         a -= TWO_PI
-    return 0.0 if a > TWO_PI - ANGLE_TOL else a
+    while a < -ANGLE_TOL:
+        a += TWO_PI
+    return a if a >= 0.0 else 0.0
 
 
-# Each candidate gets the vector D = (dx, dy) between the two circle centres it joins, d^2 = |D|^2
-# and h = atan2(D) (shared by the types that join the same pair of circles), the goal heading
-# phi and the best length so far (a candidate that cannot beat it returns early).
+# Each candidate gets the vector D between the two circle centres it joins as d^2 = |D|^2 and
+# h = atan2(D) (shared by the types that join the same pair of circles). The types that join
+# opposite circles (start left, goal right or the reverse), whose borders are at d = 2, also
+# get q = d^2 - 4 formed without cancellation and m, the size of the terms of q (the scale of
+# its rounding error). phi is the goal heading, bound the best length so far (a candidate that
+# cannot beat it returns early).
 _NONE = (INF, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 # --- Case beta = pi/2: types 1-5 (S piece; the switching vector stops on the phi axis) ------
 
 
 @njit(cache=True, inline="always")
-def _t1_lsr(d2, h, phi, bound):
+def _t1_lsr(h, q, m, phi, bound):
     """L+a S+s R+b: inner tangent, start left circle -> goal right circle: D = R(a) (s, -2)."""
-    if d2 < 4.0 * (1.0 - FEAS):
+    if q < -FEAS * m:
         return _NONE
-    s = math.sqrt(max(d2 - 4.0, 0.0))
+    s = math.sqrt(max(q, 0.0))
     if s >= bound:  # the arcs only add: no shorter than the best so far
         return _NONE
     a = _wrap(h + math.atan2(2.0, s))
@@ -155,12 +164,11 @@ def _t3_lsrl(d2, h, phi, bound):
 
 
 @njit(cache=True, inline="always")
-def _t4_rsrl(d2, h, phi, bound):
+def _t4_rsrl(d2, h, q, m, phi, bound):
     """R+a S+s R+pi/2 L-b: start right -> goal left circle, D = (s + 2) (cos h, sin h)."""
-    d = math.sqrt(d2)
-    if d < 2.0 * (1.0 - FEAS):
+    if q < -FEAS * m:
         return _NONE
-    s = max(d - 2.0, 0.0)
+    s = max(q, 0.0) / (math.sqrt(d2) + 2.0)  # d - 2 = (d^2 - 4) / (d + 2)
     if s + HALF_PI >= bound:
         return _NONE
     a = _wrap(-h)
@@ -187,10 +195,9 @@ def _t5_rlsrl(d2, h, phi, bound):
 @njit(cache=True, inline="always")
 def _t6_lrl(d2, h, phi, bound):
     """L+a R+b L-c, equation (13): start left -> goal left, isosceles triangle 2, 2, d."""
-    d = math.sqrt(d2)
-    if d > 4.0 * (1.0 + FEAS):
+    if d2 > 16.0 * (1.0 + FEAS):
         return _NONE
-    beta = 2.0 * math.asin(min(0.25 * d, 1.0))
+    beta = 2.0 * math.asin(min(0.25 * math.sqrt(d2), 1.0))
     if beta >= bound:
         return _NONE
     a = _wrap(h + 0.5 * beta)
@@ -199,21 +206,22 @@ def _t6_lrl(d2, h, phi, bound):
 
 
 @njit(cache=True, inline="always")
-def _t7_lrlr(d2, h, phi, bound):
+def _t7_lrlr(d2, h, q, m, phi, bound):
     """L+a R+b L-b R-c: start left -> goal right, D = 2 (1 - 2 cos b) along a - b + pi/2.
 
-    Both roots of ``d = 2 |1 - 2 cos b|`` are tried (b <= pi/3 and b >= pi/3).
+    Both roots of ``d = 2 |1 - 2 cos b|`` are tried (b <= pi/3 and b >= pi/3), each from the
+    half-angle form that is well conditioned where it vanishes.
     """
     d = math.sqrt(d2)
     best = INF
     ra = rb = rc = 0.0
-    if d <= 2.0 * (1.0 + FEAS):  # 1 - 2 cos b = -d/2
-        b = math.acos(min(0.5 + 0.25 * d, 1.0))
+    if q <= FEAS * m:  # 1 - 2 cos b = -d/2: 1 - cos b = 2 sin^2(b/2) = (2 - d) / 4
+        b = 2.0 * math.asin(math.sqrt(max(-q, 0.0) / (d + 2.0) * 0.125))
         a = _wrap(h + HALF_PI + b)
         c = _wrap(phi - a + 2.0 * b)
         best, ra, rb, rc = a + 2.0 * b + c, a, b, c
-    if d <= 6.0 * (1.0 + FEAS):  # 1 - 2 cos b = +d/2
-        b = math.acos(max(0.5 - 0.25 * d, -1.0))
+    if d <= 6.0 * (1.0 + FEAS):  # 1 - 2 cos b = +d/2: 1 + cos b = 2 cos^2(b/2) = (6 - d) / 4
+        b = 2.0 * math.acos(math.sqrt(max(6.0 - d, 0.0) * 0.125))
         a = _wrap(h - HALF_PI + b)
         c = _wrap(phi - a + 2.0 * b)
         if a + 2.0 * b + c < best:
@@ -222,15 +230,15 @@ def _t7_lrlr(d2, h, phi, bound):
 
 
 @njit(cache=True, inline="always")
-def _t8_rlrl(d2, h, phi, bound):
-    """R-a L+b R+b L-c: start right -> goal left, d^2 = 20 - 16 cos b."""
-    if d2 < 4.0 * (1.0 - FEAS) or d2 > 20.0 * (1.0 + FEAS):
+def _t8_rlrl(d2, h, q, m, phi, bound):
+    """R-a L+b R+b L-c: start right -> goal left, d^2 = 20 - 16 cos b, so 1 - cos b = q / 16."""
+    if q < -FEAS * m or d2 > 20.0 * (1.0 + FEAS):
         return _NONE
-    cb = min(max((20.0 - d2) / 16.0, 0.0), 1.0)
-    b = math.acos(cb)
+    q = min(max(q, 0.0), 16.0)
+    b = 2.0 * math.asin(math.sqrt(q / 32.0))
     if 2.0 * b >= bound:
         return _NONE
-    a = _wrap(h - HALF_PI + math.atan2(math.sin(b), 2.0 - cb))
+    a = _wrap(h - HALF_PI + math.atan2(math.sin(b), 1.0 + q / 16.0))
     c = _wrap(a - phi)
     return a + 2.0 * b + c, a, b, b, c, 0.0
 
@@ -241,10 +249,9 @@ def _t8_rlrl(d2, h, phi, bound):
 @njit(cache=True, inline="always")
 def _t9_rlr(d2, h, phi, bound):
     """R+a L-b R+c, equation (14): start right -> goal right; the heading turns clockwise."""
-    d = math.sqrt(d2)
-    if d > 4.0 * (1.0 + FEAS):
+    if d2 > 16.0 * (1.0 + FEAS):
         return _NONE
-    b = 2.0 * math.asin(min(0.25 * d, 1.0))
+    b = 2.0 * math.asin(min(0.25 * math.sqrt(d2), 1.0))
     if b >= bound:
         return _NONE
     a = _wrap(math.pi - 0.5 * b - h)
@@ -254,52 +261,69 @@ def _t9_rlr(d2, h, phi, bound):
 
 @njit(cache=True, inline="always")
 def _candidate(k, v, phi, bound):
-    """Type ``k`` on the centre vectors ``v``: (d2, h) of ll, rl, lr, rr (start, goal circle)."""
+    """Type ``k`` on the centre vectors ``v`` (see :func:`_centre_vectors`)."""
     if k == 1:
-        return _t1_lsr(v[4], v[5], phi, bound)
+        return _t1_lsr(v[7], v[8], v[9], phi, bound)
     if k == 2:
-        return _t2_rsr(v[6], v[7], phi, bound)
+        return _t2_rsr(v[10], v[11], phi, bound)
     if k == 3:
         return _t3_lsrl(v[0], v[1], phi, bound)
     if k == 4:
-        return _t4_rsrl(v[2], v[3], phi, bound)
+        return _t4_rsrl(v[2], v[3], v[4], v[5], phi, bound)
     if k == 5:
         return _t5_rlsrl(v[2], v[3], phi, bound)
     if k == 6:
         return _t6_lrl(v[0], v[1], phi, bound)
     if k == 7:
-        return _t7_lrlr(v[4], v[5], phi, bound)
+        return _t7_lrlr(v[6], v[7], v[8], v[9], phi, bound)
     if k == 8:
-        return _t8_rlrl(v[2], v[3], phi, bound)
-    return _t9_rlr(v[6], v[7], phi, bound)
+        return _t8_rlrl(v[2], v[3], v[4], v[5], phi, bound)
+    return _t9_rlr(v[10], v[11], phi, bound)
 
 
 @njit(cache=True, inline="always")
-def _vec(dx, dy):
-    d2 = dx * dx + dy * dy
-    return d2, (math.atan2(dy, dx) if d2 > 0.0 else 0.0)
+def _centre_vectors(x, y, hs, hc):
+    """Vectors between the start's and the goal's turning-circle centres, without cancellation.
+
+    The goal ``(x, y, phi)`` has ``hs, hc = sin(phi / 2), cos(phi / 2)``; its circles are centred
+    at ``(x -+ sin phi, y +- cos phi)``, the start's at ``(0, +-1)``. Writing ``1 - cos phi`` as
+    ``2 hs^2`` keeps every component as accurate as the goal itself, so goals a hair from the
+    start keep their direction (``y + cos phi - 1`` would round to a multiple of 1e-16).
+    Returns ``(d2, h)`` of ll, ``(d2, h, q, m)`` of rl and lr, ``(d2, h)`` of rr (first letter:
+    start circle, second: goal circle), ``q = d2 - 4`` and ``m`` the size of its terms.
+    """
+    sp = 2.0 * hs * hc
+    vers = 2.0 * hs * hs  # 1 - cos phi
+    llx, lly = x - sp, y - vers
+    rrx, rry = x + sp, y + vers
+    ll2 = llx * llx + lly * lly
+    rr2 = rrx * rrx + rry * rry
+    q_rl = llx * llx + lly * (lly + 4.0)  # |ll + (0, 2)|^2 - 4
+    q_lr = rrx * rrx + rry * (rry - 4.0)  # |rr - (0, 2)|^2 - 4
+    return (ll2, _angle(lly, llx),
+            q_rl + 4.0, math.atan2(lly + 2.0, llx), q_rl, ll2 + 4.0 * abs(lly),
+            q_lr + 4.0, math.atan2(rry - 2.0, rrx), q_lr, rr2 + 4.0 * abs(rry),
+            rr2, _angle(rry, rrx))
+
+
+@njit(cache=True, inline="always")
+def _angle(dy, dx):
+    return math.atan2(dy, dx) if (dx != 0.0 or dy != 0.0) else 0.0
 
 
 @njit(cache=True)
-def solve_q1(x, y, phi, sp, cp):
+def solve_q1(x, y, phi, hs, hc):
     """Step 2: the shortest Table III type valid for ``phi`` that reaches ``(x, y, phi)`` in Q1-.
 
-    ``sp``, ``cp``: sine and cosine of ``phi``. Returns ``(type, length, l0..l4, evaluated)``;
-    lengths at unit radius.
+    ``hs``, ``hc``: sine and cosine of ``phi / 2``. Returns ``(type, length, l0..l4,
+    evaluated)``; lengths at unit radius.
     """
-    lx, ly = x - sp, y + cp  # the goal's left circle centre
-    rx, ry = x + sp, y - cp  # the goal's right circle centre
-    # Start circles: left (0, 1), right (0, -1). First letter: start circle, second: goal's.
-    ll = _vec(lx, ly - 1.0)
-    rl = _vec(lx, ly + 1.0)
-    lr = _vec(rx, ry - 1.0)
-    rr = _vec(rx, ry + 1.0)
-    v = (ll[0], ll[1], rl[0], rl[1], lr[0], lr[1], rr[0], rr[1])
+    v = _centre_vectors(x, y, hs, hc)
     best_k = 0
     best = (INF, 0.0, 0.0, 0.0, 0.0, 0.0)
     evaluated = 0
     for k in _ORDER:
-        if phi < _LO[k] - THETA_TOL or phi > _HI[k] + THETA_TOL:
+        if phi < _LO[k] or phi > _HI[k]:
             continue
         evaluated += 1
         cand = _candidate(k, v, phi, best[0])
@@ -312,6 +336,7 @@ def solve_q1(x, y, phi, sp, cp):
 @njit(cache=True, inline="always")
 def _relative(x0, y0, t0, x1, y1, t1, radius):
     """The goal in the start's frame at unit radius, heading in ``(-pi, pi]``."""
+    t0 = wrap_angle(t0)
     c = math.cos(t0)
     s = math.sin(t0)
     dx = x1 - x0
@@ -319,54 +344,71 @@ def _relative(x0, y0, t0, x1, y1, t1, radius):
     inv = 1.0 / radius
     x = (c * dx + s * dy) * inv
     y = (-s * dx + c * dy) * inv
-    phi = t1 - t0
-    if phi > math.pi or phi <= -math.pi:  # wrap only when needed: small angles stay exact
-        phi -= TWO_PI * math.floor((phi + math.pi) / TWO_PI)
-        if phi <= -math.pi:
-            phi += TWO_PI
-    return x, y, phi
+    return x, y, wrap_angle(wrap_angle(t1) - t0)
 
 
 @njit(cache=True, inline="always")
 def _valid(x0, y0, t0, x1, y1, t1, radius):
-    """All inputs finite and the radius positive (the Python layer explains a failure)."""
-    return (
-        math.isfinite(x0 + y0 + t0 + x1 + y1 + t1) and math.isfinite(radius) and radius > 0.0
-    )
+    """All inputs inside :mod:`rs_ompl.rs.domain` (the Python layer explains a failure)."""
+    if not (MIN_RADIUS <= radius <= MAX_RADIUS):  # also rejects NaN
+        return False
+    if not (abs(x0) <= MAX_ABS_COORD and abs(y0) <= MAX_ABS_COORD and abs(x1) <= MAX_ABS_COORD
+            and abs(y1) <= MAX_ABS_COORD and abs(t0) <= MAX_ABS_YAW and abs(t1) <= MAX_ABS_YAW):
+        return False
+    return math.hypot(x1 - x0, y1 - y0) <= MAX_REACH * radius
 
 
-_SCALAR_SIG = "(float64, float64, float64, float64, float64, float64, float64)"
+_SCALAR_SIG = "(float64, float64, float64, float64, float64, float64, float64"
+
+
+@njit(cache=True, inline="always")
+def _from_goal(x0, y0, t0, x1, y1, t1):
+    """Whether a pair is solved from its goal: the smaller pose (x, then y, then wrapped yaw)
+    is always the one solved from, so ``(a, b)`` and ``(b, a)`` are one and the same
+    computation, and where two words tie both directions pick the same curve."""
+    if x1 != x0:
+        return x1 < x0
+    if y1 != y0:
+        return y1 < y0
+    return wrap_angle(t1) < wrap_angle(t0)
 
 
 @njit("Tuple((int64, int64, float64, float64, float64, float64, float64, float64, int64,"
-      " float64))" + _SCALAR_SIG, cache=True)
-def solve(x0, y0, t0, x1, y1, t1, radius):
-    """Full solve of one pair: ``(type, code, length, l0..l4, evaluated, phi_q1)``, unit radius.
+      " float64, boolean))" + _SCALAR_SIG + ", boolean)", cache=True)
+def solve(x0, y0, t0, x1, y1, t1, radius, canonical):
+    """Full solve: ``(type, code, length, l0..l4, evaluated, phi_q1, from_goal)``, unit radius.
 
-    ``type`` is 0 when an input is not finite or the radius not positive.
+    ``type`` is 0 when an input is outside the domain (:mod:`rs_ompl.rs.domain`). With
+    ``from_goal`` the word was solved from the goal to the start (see :func:`_from_goal`) and
+    must be driven in reverse; ``canonical=False`` always solves from the start (the paper's
+    procedure as posed, for explanations).
     """
     if not _valid(x0, y0, t0, x1, y1, t1, radius):
-        return 0, 0, math.nan, 0.0, 0.0, 0.0, 0.0, 0.0, 0, math.nan
+        return 0, 0, math.nan, 0.0, 0.0, 0.0, 0.0, 0.0, 0, math.nan, False
+    flip = canonical and _from_goal(x0, y0, t0, x1, y1, t1)
+    if flip:
+        x0, y0, t0, x1, y1, t1 = x1, y1, t1, x0, y0, t0
     x, y, phi = _relative(x0, y0, t0, x1, y1, t1, radius)
-    qx, qy, qphi, code, sp, cp = reduce_to_q1(x, y, phi)
-    k, length, l0, l1, l2, l3, l4, n = solve_q1(qx, qy, qphi, sp, cp)
-    return k, code, length, l0, l1, l2, l3, l4, n, qphi
+    qx, qy, qphi, code, hs, hc = reduce_to_q1(x, y, phi)
+    k, length, l0, l1, l2, l3, l4, n = solve_q1(qx, qy, qphi, hs, hc)
+    return k, code, length, l0, l1, l2, l3, l4, n, qphi, flip
 
 
-@njit("float64" + _SCALAR_SIG, cache=True)
+@njit("float64" + _SCALAR_SIG + ")", cache=True)
 def distance_one(x0, y0, t0, x1, y1, t1, radius):
-    """The optimal length in metres of one pair; NaN when an input is invalid."""
+    """The optimal length in metres of one pair; NaN when an input is outside the domain."""
     if not _valid(x0, y0, t0, x1, y1, t1, radius):
         return math.nan
+    if _from_goal(x0, y0, t0, x1, y1, t1):
+        x0, y0, t0, x1, y1, t1 = x1, y1, t1, x0, y0, t0
     x, y, phi = _relative(x0, y0, t0, x1, y1, t1, radius)
-    qx, qy, qphi, _, sp, cp = reduce_to_q1(x, y, phi)
-    return solve_q1(qx, qy, qphi, sp, cp)[1] * radius
+    qx, qy, qphi, _, hs, hc = reduce_to_q1(x, y, phi)
+    return solve_q1(qx, qy, qphi, hs, hc)[1] * radius
 
 
 @njit(cache=True, parallel=True)
-def distance_many(starts, goals, radius):
-    """Optimal lengths in metres of broadcast ``(N, 3)`` start and goal arrays (rows 1 or N)."""
-    n = max(starts.shape[0], goals.shape[0])
+def distance_many(starts, goals, radius, n):
+    """Optimal lengths in metres of ``n`` pairs of ``(K, 3)`` start and goal rows (K = 1 or n)."""
     si = 1 if starts.shape[0] > 1 else 0
     gi = 1 if goals.shape[0] > 1 else 0
     out = np.empty(n)

@@ -21,22 +21,10 @@ from typing import NamedTuple
 
 import numpy as np
 
-TWO_PI = 2.0 * math.pi
+from .angles import normalize_angle, normalize_angles
+
+__all__ = ["Path", "Segment", "advance", "normalize_angle", "normalize_angles"]
 STEER_SIGN = {"L": 1, "S": 0, "R": -1}
-
-
-def normalize_angle(angle: float) -> float:
-    """Return ``angle`` (radians) wrapped into ``(-pi, pi]``."""
-    a = math.remainder(angle, TWO_PI)
-    return math.pi if a <= -math.pi else a
-
-
-def normalize_angles(angles: np.ndarray) -> np.ndarray:
-    """Vectorised :func:`normalize_angle`; angles already in ``(-pi, pi]`` are returned as is."""
-    angles = np.asarray(angles, dtype=float)
-    a = np.remainder(angles + math.pi, TWO_PI) - math.pi
-    a = np.where(a <= -math.pi, math.pi, a)
-    return np.where((angles > -math.pi) & (angles <= math.pi), angles, a)
 
 
 class Segment(NamedTuple):
@@ -190,6 +178,26 @@ class Path:
         out[:, 2] = normalize_angles(out[:, 2])
         out[-1] = self.goal
         return out
+
+    def rest(self, s: float) -> Path:
+        """The rest of the path after ``s`` metres: from ``pose_at(s)`` to ``goal`` (the same
+        curve; ``s`` clamped to ``[0, length]``)."""
+        s = min(max(float(s), 0.0), self.length)
+        start = self.pose_at(s)
+        segments = []
+        for seg in self.segments:
+            if s >= seg.length:
+                s -= seg.length
+                continue
+            segments.append(Segment(seg.steer, seg.gear, seg.length - s))
+            s = 0.0
+        return Path(start, self.goal, self.turning_radius, tuple(segments))
+
+    def reversed(self) -> Path:
+        """The same curve driven from ``goal`` to ``start``: segments in reverse order, gears
+        flipped, lengths unchanged."""
+        segments = tuple(Segment(s.steer, -s.gear, s.length) for s in self.segments[::-1])
+        return Path(self.goal, self.start, self.turning_radius, segments)
 
     def to_dict(self) -> dict:
         """A JSON-ready description of the path."""

@@ -14,7 +14,7 @@ import numpy as np
 from . import geometric as geo
 from .path import Path, Segment, normalize_angle
 from .symmetry import apply_transform, transform_name
-from .validate import as_pose, as_pose_array, as_radius
+from .validate import as_pose, as_pose_array, as_radius, check_reach
 
 
 def _word_table():
@@ -51,14 +51,18 @@ class SolveStats:
     psi_s: float | None = None
 
 
-def _solve(start, goal, turning_radius):
+def _solve(start, goal, turning_radius, canonical=True):
     x0, y0, t0 = as_pose(start, "start")
     x1, y1, t1 = as_pose(goal, "goal")
     r = as_radius(turning_radius)
-    k, code, _, l0, l1, l2, l3, l4, n, qphi = geo.solve(x0, y0, t0, x1, y1, t1, r)
+    check_reach((x0, y0), (x1, y1), r)
+    k, code, _, l0, l1, l2, l3, l4, n, qphi, from_goal = geo.solve(
+        x0, y0, t0, x1, y1, t1, r, canonical)
     lengths = (l0, l1, l2, l3, l4)
     segments = tuple(Segment(st, g, lengths[j] * r) for st, g, j in _WORDS[k][code])
-    path = Path((x0, y0, normalize_angle(t0)), (x1, y1, normalize_angle(t1)), r, segments)
+    a, b = (x0, y0, normalize_angle(t0)), (x1, y1, normalize_angle(t1))
+    # Solved from the goal (canonical order): that word, driven backwards, goes from a to b.
+    path = Path(b, a, r, segments).reversed() if from_goal else Path(a, b, r, segments)
     return path, k, code, n, qphi, lengths
 
 
@@ -67,8 +71,13 @@ def shortest_path(start, goal, turning_radius: float = 1.0, explain: bool = Fals
 
     ``start``, ``goal``: ``(x, y, yaw)`` in metres and radians (any yaw); ``turning_radius`` in
     metres. Returns a :class:`Path`, or ``(Path, SolveStats)`` with ``explain=True``.
+
+    Where two words tie, the choice does not depend on the order of the poses:
+    ``shortest_path(b, a)`` is exactly ``shortest_path(a, b)`` driven backwards. With
+    ``explain=True`` the query is solved as posed, from ``start`` (Section IV step by step),
+    which in a tie may return the other of the tied words.
     """
-    path, k, code, n, qphi, lengths = _solve(start, goal, turning_radius)
+    path, k, code, n, qphi, lengths = _solve(start, goal, turning_radius, canonical=not explain)
     if not explain:
         return path
     theta0 = psi_s = None
@@ -102,19 +111,39 @@ def distance(start, goal, turning_radius: float = 1.0) -> float:
     if d == d and type(start) is not bytes and type(goal) is not bytes:  # noqa: E721
         return d
     # Slow path: raise the error that names the argument.
-    x0, y0, t0 = as_pose(start, "start")
-    x1, y1, t1 = as_pose(goal, "goal")
+    a = as_pose(start, "start")
+    b = as_pose(goal, "goal")
     r = as_radius(turning_radius)
-    return geo.distance_one(x0, y0, t0, x1, y1, t1, r)
+    check_reach(a, b, r)
+    return geo.distance_one(*a, *b, r)
 
 
 def distances(starts, goals, turning_radius: float = 1.0) -> np.ndarray:
-    """Shortest lengths (metres) for ``(3,)`` or ``(N, 3)`` arrays of poses, broadcast."""
+    """Shortest lengths (metres) between arrays of poses, broadcast by numpy's rules.
+
+    ``starts`` and ``goals`` have shapes ``(..., 3)``; the result has their broadcast leading
+    shape (``(3,)`` with ``(N, 3)`` gives ``(N,)``, two ``(3,)`` give a 0-d array).
+    """
     a = as_pose_array(starts, "starts")
     b = as_pose_array(goals, "goals")
     r = as_radius(turning_radius)
-    if a.shape[0] != b.shape[0] and 1 not in (a.shape[0], b.shape[0]):
+    try:
+        shape = np.broadcast_shapes(a.shape[:-1], b.shape[:-1])
+    except ValueError:
         raise ValueError(
-            f"starts and goals must broadcast: {a.shape[0]} and {b.shape[0]} rows"
-        )
-    return geo.distance_many(a, b, r)
+            f"starts and goals must broadcast: shapes {a.shape} and {b.shape}"
+        ) from None
+    flat_a = _rows(a, shape)
+    flat_b = _rows(b, shape)
+    out = geo.distance_many(flat_a, flat_b, r, math.prod(shape))
+    if np.isnan(out).any():  # only the reach can fail here: every pose was checked
+        i = int(np.argmax(np.isnan(out)))
+        check_reach(flat_a[i * (len(flat_a) > 1)], flat_b[i * (len(flat_b) > 1)], r)
+    return out.reshape(shape)
+
+
+def _rows(arr: np.ndarray, shape: tuple) -> np.ndarray:
+    """``arr`` as contiguous ``(K, 3)`` rows: one row when it is a single pose, else broadcast."""
+    if arr.size == 3:
+        return np.ascontiguousarray(arr.reshape(1, 3))
+    return np.ascontiguousarray(np.broadcast_to(arr, (*shape, 3)).reshape(-1, 3))

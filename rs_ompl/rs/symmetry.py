@@ -48,9 +48,9 @@ REVERSE = 4
 def reduce_to_q1(x: float, y: float, theta: float):
     """Step 1 of Section IV: map a unit-radius goal into Q1- with theta in ``[-pi, 0]``.
 
-    ``theta`` must already be in ``(-pi, pi]``. Returns ``(x', y', theta', code, sin theta',
-    cos theta')``, ``code`` a bit set of ``LR``, ``MINUS``, ``REVERSE`` (the sine and cosine come
-    from the half angle, which is needed anyway).
+    ``theta`` must already be in ``(-pi, pi]``. Returns ``(x', y', theta', code, sin(theta'/2),
+    cos(theta'/2))``, ``code`` a bit set of ``LR``, ``MINUS``, ``REVERSE`` (the half angle is
+    needed anyway, and gives the circle centres without cancellation).
     """
     code = 0
     if theta > 0.0:
@@ -69,7 +69,7 @@ def reduce_to_q1(x: float, y: float, theta: float):
         code |= REVERSE
     u = abs(u)
     w = abs(w)
-    return u * c - w * s, u * s + w * c, theta, code, 2.0 * s * c, 1.0 - 2.0 * s * s
+    return u * c - w * s, u * s + w * c, theta, code, s, c
 
 
 _SWAP = {"L": "R", "R": "L", "S": "S"}

@@ -1,0 +1,179 @@
+"""The solver at its edges: nearly identical poses with rounding noise, ties, the domain.
+
+The yardstick here is the exhaustive reference run in 40-digit arithmetic (mpmath), from the
+exact float inputs: at these scales the float64 reference and OMPL are themselves off by up to
+1e-7 turning radii (they form the circle centres with cancellation), so they cannot judge.
+Ends are checked with an independent 40-digit chord integrator (``helpers.mp_end_error``).
+"""
+
+import math
+
+import numpy as np
+import pytest
+from helpers import (
+    border_goals,
+    mp_end_error,
+    near_duplicate_pairs,
+    ompl_distances,
+    random_pairs,
+    tie_pairs,
+)
+
+import rs_ompl
+from rs_ompl.rs import exhaustive
+
+# Lengths agree with the 40-digit optimum to this many turning radii (plus 1e-12 relative):
+# the float64 floor of a solver whose angles are sums of a few O(pi) terms, ~1e-15.
+ABS_TOL_RADII = 1e-14
+# Ends reach the goal to this fraction of max(turning radius, distance between the poses).
+END_TOL = 1e-13
+
+
+def _assert_optimal(starts, goals, radius):
+    ours = rs_ompl.distances(starts, goals, radius)
+    ref = exhaustive.lengths(starts, goals, radius, digits=40)
+    err = np.abs(ours - ref)
+    tol = ABS_TOL_RADII * radius + 1e-12 * ref
+    worst = int(np.argmax(err - tol))
+    assert (err <= tol).all(), (starts[worst].tolist(), goals[worst].tolist(), ours[worst],
+                                ref[worst])
+
+
+@pytest.mark.parametrize(("radius", "max_coord", "seed"),
+                         [(1.0, 1e6, 1), (3.0, 100.0, 2), (0.5, 0.0, 3)])
+def test_near_duplicates_are_optimal(radius, max_coord, seed):
+    starts, goals = near_duplicate_pairs(np.random.default_rng(seed), 150, radius, max_coord)
+    _assert_optimal(starts, goals, radius)
+
+
+def test_family_borders_are_optimal():
+    goals = border_goals(np.random.default_rng(17), 300)
+    _assert_optimal(np.zeros_like(goals), goals, 1.0)
+
+
+def test_near_duplicates_never_loop():
+    # Many pairs against OMPL, which is off by up to ~1e-7 radii here (either way) but has no
+    # loops: never longer than OMPL by more than that (a loop costs a turning circle), never
+    # shorter than the straight line or the heading change allow.
+    rng = np.random.default_rng(4)
+    for radius, max_coord in ((1.0, 1e6), (3.0, 50.0), (0.7, 1.0)):
+        starts, goals = near_duplicate_pairs(rng, 4000, radius, max_coord)
+        ours = rs_ompl.distances(starts, goals, radius)
+        theirs = ompl_distances(starts, goals, radius)
+        assert (ours <= theirs + 1e-6 * radius).all()
+        chord = np.hypot(*(goals[:, :2] - starts[:, :2]).T)
+        turn = np.abs(np.remainder(goals[:, 2] - starts[:, 2] + math.pi, 2 * math.pi) - math.pi)
+        assert (ours >= np.maximum(chord, turn * radius) * (1 - 1e-12) - 1e-15 * radius).all()
+
+
+def test_issue_examples():
+    a, b = (10.14, 16.55, 0.023), (10.140002999206535, 16.550000068993917, 0.023)
+    assert rs_ompl.distance(a, b, 3.0) == pytest.approx(3.0e-6, rel=1e-9)
+    for dyaw in np.linspace(1.054e-8, 1.217e-8, 7):
+        assert rs_ompl.distance((0, 0, 0), (0, 0, dyaw)) == pytest.approx(dyaw, rel=1e-6)
+
+
+def _end_cases():
+    rng = np.random.default_rng(8)
+    cases = []
+    for radius, max_coord in ((1.0, 1e6), (2.5, 10.0)):
+        s, g = near_duplicate_pairs(rng, 60, radius, max_coord)
+        cases += [(a, b, radius) for a, b in zip(s, g, strict=True)]
+    cases += [((0.0, 0.0, 0.0), g, 1.0) for g in border_goals(rng, 60)]
+    far = rng.uniform(-1e6, 1e6, (40, 2))
+    cases += [((x, y, rng.uniform(-4, 4)), (x + rng.uniform(-9, 9), y + rng.uniform(-9, 9),
+                                             rng.uniform(-4, 4)), 1.7) for x, y in far]
+    cases += [(a, b, r) for a, b, r in tie_pairs()]
+    return cases
+
+
+def test_ends_reach_the_goal_by_an_independent_integrator():
+    for start, goal, radius in _end_cases():
+        path = rs_ompl.shortest_path(start, goal, radius)
+        scale = max(radius, math.hypot(goal[0] - start[0], goal[1] - start[1]))
+        assert mp_end_error(path) <= END_TOL * scale, (start, goal, path.word)
+
+
+def test_symmetric_to_the_bit_and_triangle_inequality():
+    rng = np.random.default_rng(9)
+    starts, goals = near_duplicate_pairs(rng, 3000, 1.0, 1e3)
+    assert (rs_ompl.distances(starts, goals) == rs_ompl.distances(goals, starts)).all()
+    assert (rs_ompl.distances(starts, starts) == 0.0).all()
+    # Near-degenerate triples: three poses within 1e-9..1e-2 radii of each other.
+    for lo, hi in ((1e-9, 1e-6), (1e-6, 1e-2)):
+        a, b = near_duplicate_pairs(rng, 3000, 1.0, 1e3, (lo, hi))
+        c = b + rng.uniform(-hi, hi, b.shape)
+        ab, bc, ac = (rs_ompl.distances(p, q) for p, q in ((a, b), (b, c), (a, c)))
+        assert (ac <= ab + bc + 1e-15).all()
+
+
+def test_ties_reverse_exactly():
+    for a, b, r in tie_pairs():
+        forward, backward = rs_ompl.shortest_path(a, b, r), rs_ompl.shortest_path(b, a, r)
+        assert backward.segments == forward.reversed().segments, (a, b, r)
+        assert rs_ompl.distance(a, b, r) == rs_ompl.distance(b, a, r)
+
+
+def _continues(path, rest_of, r):
+    """Whether ``rest_of(mid)`` (a path from a point of ``path`` to its goal) follows ``path``."""
+    for frac in (0.3, 0.5, 0.8):
+        s0 = frac * path.length
+        rest = rest_of(path.pose_at(s0))
+        assert rest.length == pytest.approx(path.length - s0, abs=1e-9 * r)
+        for t in (0.25, 0.5, 0.75):
+            here = rest.pose_at(t * rest.length)
+            there = path.pose_at(s0 + t * rest.length)
+            assert math.dist(here[:2], there[:2]) <= 1e-9 * r
+
+
+def test_continued_interpolation_random():
+    # Where the optimum is unique, the path from a point of a path to its goal is its rest.
+    rng = np.random.default_rng(12)
+    for a, b in zip(*random_pairs(rng, 40, 10.0), strict=True):
+        path = rs_ompl.shortest_path(a, b)
+        _continues(path, lambda mid, b=b: rs_ompl.shortest_path(mid, b), 1.0)
+
+
+def test_state_space_continues_along_tied_curves():
+    # Where words tie, a memoryless solver may pick another curve from a midpoint; the OMPL
+    # space remembers the curve each interpolated state came from and continues along it.
+    from rs_ompl.ompl_plugin.compat import ob
+    from rs_ompl.ompl_plugin.state_space import GeometricReedsSheppStateSpace
+
+    def state(space, pose):
+        st = ob.State(space)
+        st().setX(pose[0])
+        st().setY(pose[1])
+        st().setYaw(math.remainder(pose[2], 2 * math.pi))
+        return st
+
+    differs = 0
+    for a, b, r in tie_pairs():
+        space = GeometricReedsSheppStateSpace(r)
+        sa, sb, mid = state(space, a), state(space, b), ob.State(space)
+        path = space.path(sa(), sb())
+
+        for frac in (0.3, 0.5, 0.8):
+            space.interpolate(sa(), sb(), frac, mid())
+            rest = space.path(mid(), sb())
+            plain = rs_ompl.shortest_path(rest.start, b, r)
+            differs += plain.segments != rest.segments
+            for t in (0.25, 0.5, 0.75):
+                here = rest.pose_at(t * rest.length)
+                there = path.pose_at((frac + t * (1 - frac)) * path.length)
+                assert math.dist(here[:2], there[:2]) <= 1e-9 * r, (a, b, r, frac, t)
+    assert differs > 0  # the tie sets do contain midpoints where the plain solver turns away
+
+
+def test_sanity_checks_pass():
+    from rs_ompl.ompl_plugin.compat import ob
+    from rs_ompl.ompl_plugin.state_space import GeometricReedsSheppStateSpace
+
+    for radius, extent in ((1.0, 10.0), (3.0, 50.0), (0.5, 1000.0)):
+        space = GeometricReedsSheppStateSpace(radius)
+        bounds = ob.RealVectorBounds(2)
+        bounds.setLow(-extent)
+        bounds.setHigh(extent)
+        space.setBounds(bounds)
+        for _ in range(7):
+            space.sanityChecks()  # raises on failure
