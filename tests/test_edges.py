@@ -177,3 +177,76 @@ def test_sanity_checks_pass():
         space.setBounds(bounds)
         for _ in range(7):
             space.sanityChecks()  # raises on failure
+
+
+# Table III of the paper, written out here independently of the kernel: theta intervals.
+TABLE_III = {1: (-math.pi / 2, 0), 2: (-math.pi, 0), 3: (-math.pi, 0), 4: (-math.pi, -math.pi / 2),
+             5: (-2 * math.atan(0.5), 0), 6: (-math.pi, 0), 7: (-2 * math.pi / 3, 0),
+             8: (-math.pi / 3, 0), 9: (-math.pi, 0)}
+
+
+def test_candidates_are_the_table_iii_types_of_theta():
+    rng = np.random.default_rng(5)
+    starts, goals = random_pairs(rng, 400, 4.0)
+    seen = set()
+    for s, g in zip(starts, goals, strict=True):
+        stats = rs_ompl.solve_stats(s, g)
+        th = stats.theta_q1
+        expected = sum(lo <= th <= hi for lo, hi in TABLE_III.values())
+        assert stats.candidates == expected, (th, stats.candidates, expected)
+        assert TABLE_III[stats.type_id][0] <= th <= TABLE_III[stats.type_id][1]
+        seen.add(expected)
+    assert seen == {5, 6, 7, 8}  # every theta band of Table III occurs
+
+
+@pytest.mark.parametrize(
+    ("start", "goal", "radius", "word"),
+    [
+        ((0, 0, 0), (1e13, 0, 0), 1.0, "goal.x"),
+        ((0, 0, 2e12), (1, 0, 0), 1.0, "start.yaw"),
+        ((0, 0, 0), (1, 0, 0), 1e-300, "turning_radius"),
+        ((0, 0, 0), (1, 0, 0), 1e15, "turning_radius"),
+        ((0, 0, 0), (5e11, 0, 0), 1e-3, "turning radii"),
+        ((-1e12, 0, 0), (1e12, 0, 0), 10.0, "turning radii"),
+    ],
+)
+def test_outside_the_domain_is_refused(start, goal, radius, word):
+    for fn in (rs_ompl.distance, rs_ompl.shortest_path):
+        with pytest.raises(ValueError, match=word):
+            fn(start, goal, radius)
+    with pytest.raises(ValueError, match=word.split(".")[0]):
+        rs_ompl.distances(np.array([start]), np.array([goal]), radius)
+
+
+@pytest.mark.parametrize(
+    ("start", "goal", "radius"),
+    [
+        ((0.0, 0.0, 1e11), (3.0, -1.0, -1e11 + 0.5), 1.0),  # large yaws
+        ((1e12, -1e12, 0.3), (1e12 - 250.0, -1e12 + 40.0, 2.0), 3.0),  # far frame
+        ((0.0, 0.0, 0.0), (9e9, 1e9, 1.0), 1.0),  # near the largest reach
+        ((0.0, 0.0, 0.2), (2e-9, 1e-9, 0.2), 1e-9),  # smallest radius
+        ((5.0, 5.0, 0.0), (5.0 + 1e-3, 5.0, 0.0), 1e9),  # largest radius
+    ],
+)
+def test_inside_the_domain_ends_exactly(start, goal, radius):
+    path = rs_ompl.shortest_path(start, goal, radius)
+    chord = math.dist(start[:2], goal[:2])
+    assert path.length >= chord * (1 - 1e-12)
+    assert path.length == pytest.approx(rs_ompl.distance(start, goal, radius), rel=1e-12)
+    scale = max(radius, chord, abs(goal[0]), abs(goal[1]))
+    assert mp_end_error(path) <= 1e-12 * scale
+
+
+def test_batches_follow_numpy_broadcasting():
+    a = np.array([[0.0, 0.0, 0.0], [1.0, 2.0, 0.3]])
+    assert rs_ompl.distances(a[:0], (1, 2, 3)).shape == (0,)
+    assert rs_ompl.distances(np.zeros((0, 3)), np.zeros((0, 3))).shape == (0,)
+    grid = np.random.default_rng(1).uniform(-3, 3, (2, 4, 3))
+    out = rs_ompl.distances(grid, (0.5, 0.5, 0.1))
+    assert out.shape == (2, 4)
+    assert out[1, 2] == rs_ompl.distance(tuple(grid[1, 2]), (0.5, 0.5, 0.1))
+    assert rs_ompl.distances(grid[:, :1], grid).shape == (2, 4)
+    with pytest.raises(ValueError, match="broadcast"):
+        rs_ompl.distances(grid, grid[:, :3])
+    with pytest.raises(ValueError, match=r"\(\.\.\., 3\)"):
+        rs_ompl.distances(np.zeros(4), grid)

@@ -87,6 +87,8 @@ def test_planners_use_our_space_and_validator(planner):
     assert ss.solve(1.0)
     assert ss.haveExactSolutionPath()
     assert space.distance_calls > 0 and mv.motions_checked > 0
+    if planner == "RRTstar":  # steering towards far samples: OMPL's C++ calls our interpolate
+        assert space.interpolate_calls > 0
     path = ss.getSolutionPath()
     last = path.getState(path.getStateCount() - 1)
     assert (last.getX(), last.getY(), last.getYaw()) == goal
