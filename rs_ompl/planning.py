@@ -324,7 +324,8 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
             monitor.stop_at = float(time_limit)
             if not ss.haveExactSolutionPath() and not stop.requested:
                 stage = _run_stage(scene, planning_world, ends, resolution, float(time_limit),
-                                   lambda: stop.requested)
+                                   lambda: stop.requested,
+                                   grow_start=not _left_root(algo, si, planner))
                 stage_done = time.perf_counter() - t0
                 starts, goals = _end_poses(stage, ends)
                 _add_ends(ss, si, ompl_space, starts, goals)
@@ -376,7 +377,8 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
         reason = "approximate solution only" if solved else f"no solution: {status}"
         return _replace(empty, reason=f"{reason} within {time_limit} s")
     path = ss.getSolutionPath() if exact else None
-    local, source = _choose_chain(stage, path, starts, goals, r)
+    local, source = _choose_chain(stage, path, starts, goals, r,
+                                  SIMPLIFY_SHARE * float(time_limit))
     stats["solution_from"] = source
     if root == "goal":  # a Reeds-Shepp path driven backwards is a path: reverse the list
         local.reverse()
@@ -396,11 +398,27 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
                       scene.origin, stats, trees)
 
 
+def _left_root(algo, si, planner: str) -> bool:
+    """Whether the planner's tree (or roadmap) has an edge at its start state: then that end
+    is not trapped and needs no manoeuvre tree. BIT* and ABIT*'s planner data is not read
+    (see :data:`PINS_STATES`): False for them."""
+    if planner in PINS_STATES:
+        return False
+    data = ob.PlannerData(si)
+    algo.getPlannerData(data)
+    edges = ou.vectorUint()
+    for k in range(data.numStartVertices()):
+        v = data.getStartIndex(k)
+        if data.getEdges(v, edges) + data.getIncomingEdges(v, edges) > 0:
+            return True
+    return False
+
+
 def _run_stage(scene: Scene, planning_world: World, ends, resolution: float,
-               time_limit: float, cancelled=None) -> Stage:
-    """The tight-end stage for the planner's start end ``ends[0]`` and goal end ``ends[1]``:
-    manoeuvres checked at :data:`STAGE_RESOLUTION` (or the planner's, if finer), the room
-    test with the planner's own check."""
+               time_limit: float, cancelled=None, grow_start: bool = True) -> Stage:
+    """The tight-end stage for the planner's start end ``ends[0]`` (only if ``grow_start``)
+    and goal end ``ends[1]``: manoeuvres checked at :data:`STAGE_RESOLUTION` (or the
+    planner's, if finer) or by the planner's own check, the room test with the planner's."""
     r = scene.vehicle.turning_radius
     fine = min(resolution, STAGE_RESOLUTION)
     stage_world = World(scene, padding=0.5 * fine)
@@ -410,8 +428,7 @@ def _run_stage(scene: Scene, planning_world: World, ends, resolution: float,
                        path_step(scene.vehicle, resolution), r)
     settings = StageSettings(reach=planner_params(scene)["range"],
                              time_limit=STAGE_SHARE * time_limit)
-    return run_stage(ends[0], ends[1], Checks(move, room, planning_world.is_valid), settings,
-                     cancelled)
+    return run_stage(ends[0], ends[1], Checks(move, room), settings, cancelled, grow_start)
 
 
 def _end_poses(stage: Stage | None, ends) -> tuple[list, list]:
@@ -426,16 +443,15 @@ def _end_poses(stage: Stage | None, ends) -> tuple[list, list]:
 
 
 def _add_ends(ss, si, space, starts: list, goals: list) -> None:
-    """Add ``starts[1:]`` as start states and, when there are several goals, make the goal
-    ``ob.GoalStates`` of all of ``goals`` (the planner picks both up when solving again)."""
+    """Add ``starts[1:]`` as start states and make the goal ``ob.GoalStates`` of all of
+    ``goals`` (the planner picks both up when it solves again)."""
     pdef = ss.getProblemDefinition()
     for pose in starts[1:]:
         pdef.addStartState(_state(space, pose))
-    if len(goals) > 1:
-        goal = ob.GoalStates(si)
-        for pose in goals:
-            goal.addState(_state(space, pose))
-        ss.setGoal(goal)
+    goal = ob.GoalStates(si)
+    for pose in goals:
+        goal.addState(_state(space, pose))
+    ss.setGoal(goal)
 
 
 def _nearest(poses: list, pose) -> int:
@@ -453,10 +469,12 @@ def _chain_length(chain: list, r: float) -> float:
     return math.fsum(shortest_path(a, b, r).length for a, b in zip(chain, chain[1:], strict=False))
 
 
-def _choose_chain(stage: Stage | None, path, starts, goals, r: float) -> tuple[list, str]:
+def _choose_chain(stage: Stage | None, path, starts, goals, r: float,
+                  shortcut_time: float = 0.0) -> tuple[list, str]:
     """The solution as poses from the planner's start end to its goal end, and where it came
     from: ``"planner"`` (the planner's path with the manoeuvres to the start and goal poses
-    it used) or ``"shot"`` (the stage's exact shot), whichever is shorter."""
+    it used) or ``"shot"`` (the stage's exact shot), whichever is shorter; with the stage's
+    detours cut (:meth:`Stage.shortcut`) for at most ``shortcut_time`` seconds."""
     candidates = []
     if path is not None:
         local = [_pose(path.getState(i)) for i in range(path.getStateCount())]
@@ -471,6 +489,8 @@ def _choose_chain(stage: Stage | None, path, starts, goals, r: float) -> tuple[l
         chain = stage.shot_chain()
         candidates.append((_chain_length(chain, r), chain, "shot"))
     _, chain, source = min(candidates, key=lambda c: c[0])
+    if stage is not None and stage.checks is not None:
+        chain = stage.shortcut(chain, time.perf_counter() + shortcut_time)
     return list(chain), source
 
 

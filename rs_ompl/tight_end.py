@@ -1,24 +1,33 @@
-"""The tight-end stage: short manoeuvres out of a tight start or goal, grown before planning.
+"""The tight-end stage: short manoeuvres out of a tight start or goal, for OMPL's planners.
 
 A tree planner leaves its root only along Reeds-Shepp extensions of its range that are free;
 from a car wedged in a parallel gap or a bay, none is, and the tree never grows. This stage
-grows a small *manoeuvre tree* from such an end instead: a Dijkstra search (by path length)
+grows a small *manoeuvre tree* from such an end instead: a Dijkstra search (by length driven)
 over six motion primitives, full lock left, straight and full lock right, forwards and
-backwards, each driven as far as it is free (up to the planner's range) and also half as far.
-Every primitive is checked with the planner's motion check (the exact curve, sampled at the
-planner's step, against the planner's padded world), so what the stage finds the planner could
-have driven. A pose has *room* when at least ``room_needed`` of the six primitives are free
-over the whole range; the search stops at ``max_room`` poses with room, at ``max_nodes``
-poses, or at its time budget. The poses with room become extra start states (or goal states)
-of OMPL's planner, and the manoeuvre from the end to the pose the solution uses is stitched in
-front of (or behind) the planner's path.
+backwards, each driven as far as it is free, at most ``max_move``. (Fixed shorter moves as
+well, 0.05, 0.15 and 0.4 m, made the search on TPCAP Case 7 three times slower, 840 against
+254 poses, for a final path 14 % shorter, 8.9 against 10.3 m.) A pose has *room* when at
+least ``room_needed`` of the six primitives are free over the planner's whole range by the
+planner's own motion check (so the pose is valid for the planner); a pose with room is a
+leaf. The search stops at
+``max_room`` poses with room, at ``max_nodes`` expanded poses, or at its time budget; it runs
+on a coarse grid first and on finer ones only when that finds no room (:func:`grow_refining`).
+The poses with room become extra start states (or goal states) of OMPL's planner, and the
+manoeuvre from the end to the pose the planner's path uses is stitched to that path.
 
-Exact shots (Hybrid A*'s analytic expansion, :func:`best_shot`): from every pose of one tree,
-the exact Reeds-Shepp curve to the other end and to its poses with room is tried, shortest
-total first; the first free one is a complete path that needs no planner.
+Moves are certified by either of two checks, both conservative for the true footprint (no
+body point moves more than twice the padding between two checked footprints): the planner's
+own (its resolution and padding), and a finer one (``rs_ompl.planning.STAGE_RESOLUTION``),
+because the ways out of the tightest slots (TPCAP Case 7) pass closer to the walls than the
+planner's padding allows.
+
+Exact shots (Hybrid A*'s analytic expansion, :func:`best_shot`): between the poses of the two
+trees (every pose of one to the end and the room poses of the other), the exact Reeds-Shepp
+curve is tried, shortest total first; the first free one is a complete path without the
+planner.
 
 Everything here is independent of OMPL and of the state space (``geometric`` and ``ompl``
-share it); the caller passes the motion check.
+share it); the caller passes the checks.
 """
 
 from __future__ import annotations
@@ -32,7 +41,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .rs.path import Path, Segment, advance
-from .rs.solver import distance, shortest_path
+from .rs.solver import shortest_path
 
 PRIMITIVES = tuple((steer, gear) for gear in (1, -1) for steer in "LSR")
 
@@ -48,9 +57,9 @@ class StageSettings:
     ``reach``: the room test length (the planner's range); ``room_needed``: free primitives
     (of six) for a pose to have room; ``max_room``: stop after this many poses with room;
     ``max_nodes``: poses expanded at most; ``time_limit``: seconds for both ends together;
-    ``min_move``: shorter free moves are not added; ``cell`` and ``yaw_cell``: the grid
-    (metres, radians) under which two poses count as the same (``cells``: the cell sizes
-    :func:`grow_refining` tries in turn); ``shot_reach``: exact shots are
+    ``max_move``: the longest move; ``min_move``: shorter free moves are not added; ``cell``
+    and ``yaw_cell``: the grid (metres, radians) under which two poses count as the same
+    (``cells``: the grids :func:`grow_refining` tries in turn); ``shot_reach``: exact shots are
     tried only between poses at most this far apart (Reeds-Shepp length); ``max_shots``: shots
     checked at most.
     """
@@ -68,10 +77,6 @@ class StageSettings:
     yaw_cell: float = math.radians(1.0)
     shot_reach: float = 15.0
     max_shots: int = 300
-    short_moves: tuple[float, ...] = (0.05, 0.15, 0.4, 1.0)
-    pull: float = 0.0
-    gate_shots: int = 40
-    gate_share: float = 0.05
     max_move: float = 0.5
 
 
@@ -108,8 +113,8 @@ class ManoeuvreTree:
 
 
 class MotionCheck:
-    """The planner's motion check for the stage: exact curves sampled every ``step`` metres
-    of rear-axle travel, checked by ``first_invalid`` / ``any_invalid`` (the padded world)."""
+    """A motion check for the stage: exact curves sampled every ``step`` metres of rear-axle
+    travel, checked by ``first_invalid`` / ``any_invalid`` (a padded world)."""
 
     def __init__(self, first_invalid: FirstInvalid, any_invalid: AnyInvalid, step: float,
                  turning_radius: float):
@@ -130,14 +135,6 @@ class MotionCheck:
         if bad < 0:
             return length
         return length * max(bad - 1, 0) / (len(poses) - 1)
-
-    def prefix_free(self, path: Path, length: float) -> bool:
-        """Whether the first ``length`` metres of ``path`` are free."""
-        end = min(length, path.length)
-        n = max(1, math.ceil(end / self.step))
-        poses = np.array([path.pose_at(s) for s in np.linspace(0.0, end, n + 1)])
-        self.checks += 1
-        return not self.any_invalid(poses)
 
     def path_free(self, path: Path) -> bool:
         self.checks += 1
@@ -163,52 +160,27 @@ def _moves(checks: Checks, pose, settings: StageSettings):
             extent = max(extent, checks.move.free_extent(pose, steer, gear, settings.max_move))
         elif checks.room.free_extent(pose, steer, gear, settings.reach) >= settings.reach:
             free += 1
-        for length in (extent, *(m for m in settings.short_moves if m < extent)):
-            if length >= settings.min_move:
-                seg = Segment(steer, gear, length)
-                moves.append((advance(pose, seg, length, checks.move.radius), length))
+        if extent >= settings.min_move:
+            seg = Segment(steer, gear, extent)
+            moves.append((advance(pose, seg, extent, checks.move.radius), extent))
     return moves, free
 
 
 @dataclass(frozen=True)
 class Checks:
-    """The stage's checks: ``move`` for manoeuvres (a fine resolution, see
-    :data:`rs_ompl.planning.STAGE_RESOLUTION`), ``room`` the planner's own motion check for
-    the room test, ``valid`` the planner's state validity (a pose with room must pass it)."""
+    """The stage's checks: ``move``, the fine one (see
+    :data:`rs_ompl.planning.STAGE_RESOLUTION`), and ``room``, the planner's own motion check
+    (its resolution and padding); a primitive free by ``room`` starts at a pose that is valid
+    for the planner, so every pose with room can be a start or goal state."""
 
     move: MotionCheck
     room: MotionCheck
-    valid: Callable[[tuple], bool]
 
 
-def free_share(end, check: MotionCheck, settings: StageSettings, bounds) -> float:
-    """The share of ``gate_shots`` extensions from ``end`` (the first ``reach`` metres of the
-    exact curve towards random poses in ``bounds``, a fixed random sequence) that the planner's
-    check passes; it stops counting once ``gate_share`` is reached."""
-    rng = np.random.default_rng(12345)
-    xmin, xmax, ymin, ymax = bounds
-    need = math.ceil(settings.gate_share * settings.gate_shots)
-    free = 0
-    for k in range(settings.gate_shots):
-        target = (rng.uniform(xmin, xmax), rng.uniform(ymin, ymax), rng.uniform(-math.pi, math.pi))
-        if check.prefix_free(shortest_path(tuple(end), target, check.radius), settings.reach):
-            free += 1
-            if free >= need:
-                return free / (k + 1)
-    return free / settings.gate_shots
-
-
-def grow(end, checks: Checks, settings: StageSettings,
-         deadline: float | None = None, towards=None,
+def grow(end, checks: Checks, settings: StageSettings, deadline: float | None = None,
          cancelled: Callable[[], bool] | None = None) -> ManoeuvreTree:
-    """The manoeuvre tree from ``end`` (see the module docstring); ``deadline`` is a
-    ``time.perf_counter()`` value after which the search stops; ``towards``: the other end,
-    whose Reeds-Shepp distance (times ``settings.pull``) is added to the search order."""
-    def order(cost: float, pose) -> float:
-        if towards is None or settings.pull <= 0.0:
-            return cost
-        return cost + settings.pull * distance(pose, towards, checks.move.radius)
-
+    """The manoeuvre tree from ``end`` (see the module docstring): Dijkstra by length driven;
+    ``deadline`` is a ``time.perf_counter()`` value after which the search stops."""
     t0 = time.perf_counter()
     deadline = t0 + settings.time_limit if deadline is None else deadline
     checks0 = checks.move.checks + checks.room.checks
@@ -225,11 +197,9 @@ def grow(end, checks: Checks, settings: StageSettings,
         c = cost[i]
         done.add(i)
         moves, free = _moves(checks, poses[i], settings)
-        if free >= settings.room_needed and checks.valid(poses[i]):
+        if free >= settings.room_needed:
             room.append(i)
-            if i == 0:
-                break  # the end has room: no manoeuvre needed
-            continue  # a pose with room is a leaf: the planner goes on from there
+            continue  # a pose with room is a leaf (the end itself: no manoeuvre needed)
         for pose, length in moves:
             k = _key(pose, settings)
             j = seen.get(k)
@@ -238,16 +208,16 @@ def grow(end, checks: Checks, settings: StageSettings,
                 poses.append(pose)
                 parent.append(i)
                 cost.append(c + length)
-                heapq.heappush(heap, (order(c + length, pose), j))
+                heapq.heappush(heap, (c + length, j))
             elif j not in done and c + length < cost[j]:
                 poses[j], parent[j], cost[j] = pose, i, c + length
-                heapq.heappush(heap, (order(c + length, pose), j))
+                heapq.heappush(heap, (c + length, j))
     return ManoeuvreTree(tuple(end), np.array(poses, dtype=float), np.array(parent, dtype=int),
                          np.array(cost), tuple(room), time.perf_counter() - t0,
                          checks.move.checks + checks.room.checks - checks0)
 
 
-def grow_refining(end, checks: Checks, settings: StageSettings, deadline: float, towards,
+def grow_refining(end, checks: Checks, settings: StageSettings, deadline: float,
                   cancelled: Callable[[], bool] | None = None) -> ManoeuvreTree:
     """:func:`grow` on each grid of ``settings.cells`` in turn (coarse first) until one finds
     a pose with room: a coarse grid merges poses a tight way out needs apart, a fine one
@@ -255,7 +225,7 @@ def grow_refining(end, checks: Checks, settings: StageSettings, deadline: float,
     tree = None
     for cell, yaw_cell in settings.cells:
         tree = grow(end, checks, replace(settings, cell=cell, yaw_cell=yaw_cell), deadline,
-                    towards, cancelled)
+                    cancelled)
         if tree.room:
             break
     return tree
@@ -313,6 +283,27 @@ class Stage:
     goal_tree: ManoeuvreTree
     shot: Shot | None
     seconds: float
+    checks: Checks | None = None
+
+    def shortcut(self, chain: list, deadline: float) -> list:
+        """``chain`` with detours cut: from each pose, the exact curve to the farthest later
+        pose of the chain that is free (by either check) replaces the poses in between;
+        until ``deadline`` (``time.perf_counter()``), then the rest is kept as it is."""
+        assert self.checks is not None
+        r = self.checks.move.radius
+        out, i = [chain[0]], 0
+        while i < len(chain) - 1:
+            j = i + 1
+            for k in range(len(chain) - 1, i + 1, -1):
+                if time.perf_counter() > deadline:
+                    break
+                path = shortest_path(chain[i], chain[k], r)
+                if self.checks.room.path_free(path) or self.checks.move.path_free(path):
+                    j = k
+                    break
+            out.append(chain[j])
+            i = j
+        return out
 
     @property
     def tight_poses(self) -> int:
@@ -327,14 +318,19 @@ class Stage:
 
 
 def run_stage(start, goal, checks: Checks, settings: StageSettings,
-              cancelled: Callable[[], bool] | None = None) -> Stage:
-    """Grow both manoeuvre trees (the start end's first) and look for an exact shot, within
-    ``settings.time_limit`` seconds in all; ``cancelled()`` (e.g. Ctrl-C) stops it early."""
+              cancelled: Callable[[], bool] | None = None, grow_start: bool = True) -> Stage:
+    """Grow both manoeuvre trees (the start end's first; not at all when ``grow_start`` is
+    false) and look for an exact shot, within ``settings.time_limit`` seconds in all;
+    ``cancelled()`` (e.g. Ctrl-C) stops it early."""
     t0 = time.perf_counter()
     deadline = t0 + settings.time_limit
-    a = grow_refining(start, checks, settings, deadline, goal, cancelled)
-    b = grow_refining(goal, checks, settings, deadline, start, cancelled)
+    if grow_start:
+        a = grow_refining(start, checks, settings, deadline, cancelled)
+    else:
+        a = ManoeuvreTree(tuple(start), np.array([start], dtype=float), np.array([-1]),
+                          np.zeros(1), (0,), 0.0, 0)
+    b = grow_refining(goal, checks, settings, deadline, cancelled)
     shot = None
     if (a.tight or b.tight) and not (cancelled is not None and cancelled()):
         shot = best_shot(a, b, checks, settings, deadline)
-    return Stage(a, b, shot, time.perf_counter() - t0)
+    return Stage(a, b, shot, time.perf_counter() - t0, checks)

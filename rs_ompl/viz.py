@@ -123,6 +123,34 @@ def draw_trees(ax, trees) -> None:
         ax.plot(poses[1:, 0], poses[1:, 1], ".", color="tab:olive", ms=1.5, zorder=3)
 
 
+def _tree_inset(ax, scene, result, margin: float = 2.5) -> None:
+    """A zoomed inset around the manoeuvre trees: obstacles, trees and the path."""
+    from matplotlib.patches import Polygon
+
+    pts = np.concatenate([poses[:, :2] for poses, _ in result.trees])
+    lo, hi = pts.min(axis=0) - margin, pts.max(axis=0) + margin
+    inset = ax.inset_axes([0.56, 0.02, 0.42, 0.42])
+    ox, oy = scene.origin
+    for obstacle in scene.obstacles:
+        inset.add_patch(Polygon(obstacle.outline() + np.array([ox, oy]), closed=True,
+                                color="0.55", alpha=0.8, zorder=2))
+    draw_trees(inset, result.trees)
+    if result.solved:
+        draw_paths(inset, result.edges(), scene.origin, arrows=0)
+    for pose, colour in ((scene.start, "tab:green"), (scene.goal, "tab:purple")):
+        corners = scene.vehicle.footprints([pose])[0] + np.array([ox, oy])
+        inset.add_patch(Polygon(corners, closed=True, fill=False, lw=1.5, color=colour,
+                                zorder=6))
+    side = max(hi - lo)
+    mid = 0.5 * (lo + hi)
+    inset.set_xlim(mid[0] - side / 2, mid[0] + side / 2)
+    inset.set_ylim(mid[1] - side / 2, mid[1] + side / 2)
+    inset.set_aspect("equal")
+    inset.set_xticks([])
+    inset.set_yticks([])
+    inset.set_title("manoeuvre trees (zoom)", fontsize=8)
+
+
 def plot_plan(scene, result, filename: str, footprints: int = 12,
               show_tree: bool = False) -> None:
     """Write a PNG of a scene and a plan: path, gears, cusps, footprints along the way;
@@ -134,6 +162,7 @@ def plot_plan(scene, result, filename: str, footprints: int = 12,
     draw_scene(ax, scene)
     if show_tree and result.trees:
         draw_trees(ax, result.trees)
+        _tree_inset(ax, scene, result)
     title = f"{scene.name}: {result.planner} / {result.space}"
     if result.solved:
         draw_paths(ax, result.edges(), scene.origin)

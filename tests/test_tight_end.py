@@ -1,14 +1,16 @@
 """The tight-end stage (rs_ompl.tight_end) and the independent footprint check of paths."""
 
 import math
-from pathlib import Path
+from dataclasses import replace
+from pathlib import Path as FilePath
 
 import numpy as np
 import pytest
 from footprint import first_violation, json_obstacles, tpcap_obstacles
 
 from rs_ompl.cli import main
-from rs_ompl.planning import _choose_chain, _nearest, path_step, plan
+from rs_ompl.planning import _choose_chain, _end_poses, _nearest, _run_stage, path_step, plan
+from rs_ompl.rs.path import Path, Segment, advance
 from rs_ompl.rs.solver import shortest_path
 from rs_ompl.tight_end import (
     Checks,
@@ -25,7 +27,7 @@ from rs_ompl.tight_end import (
 from rs_ompl.world import World, load_scene
 from rs_ompl.world.scene import scene_from_dict
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = FilePath(__file__).resolve().parent.parent
 GAP = ROOT / "scenes" / "parallel-gap-1.2.json"
 TPCAP7 = ROOT.parent / "shared" / "tpcap" / "Case7.csv"
 VEHICLE = {"wheelbase": 2.8, "front_overhang": 0.96, "rear_overhang": 0.929, "width": 1.942,
@@ -38,8 +40,7 @@ def _checks(scene, fine=0.02, resolution=0.1):
     return Checks(MotionCheck(stage_world.first_invalid, stage_world.any_invalid,
                               path_step(scene.vehicle, fine), r),
                   MotionCheck(planning_world.first_invalid, planning_world.any_invalid,
-                              path_step(scene.vehicle, resolution), r),
-                  planning_world.is_valid), planning_world
+                              path_step(scene.vehicle, resolution), r)), planning_world
 
 
 def _wall_scene(gap: float):
@@ -50,6 +51,11 @@ def _wall_scene(gap: float):
         "vehicle": VEHICLE, "start": [0, 0, 0], "goal": [-5, 0, 0],
         "obstacles": [{"polygon": [[front + gap, -5], [front + gap + 1, -5],
                                    [front + gap + 1, 5], [front + gap, 5]]}]})
+
+
+def _primitive(pose, steer, gear, length, r=3.0, step=0.01):
+    seg = Segment(steer, gear, length)
+    return Path(tuple(pose), advance(pose, seg, length, r), r, (seg,)).sample(step)
 
 
 def _sample_chain(chain, r, step=0.01):
@@ -88,7 +94,7 @@ def test_stage_leaves_the_tight_gap():
     scene = load_scene(GAP)
     checks, planning_world = _checks(scene)
     settings = StageSettings(reach=4.5, time_limit=1e9)  # node-limited: deterministic
-    tree = grow_refining(scene.goal, checks, settings, math.inf, scene.start)
+    tree = grow_refining(scene.goal, checks, settings, math.inf)
     assert tree.tight and tree.room
     obstacles, vehicle, bounds = json_obstacles(GAP)
     for i in tree.room:
@@ -98,9 +104,21 @@ def test_stage_leaves_the_tight_gap():
         chain = tree.chain(i)
         assert chain[0] == tuple(scene.goal) and chain[-1] == pose
         assert first_violation(_sample_chain(chain, 3.0), obstacles, vehicle, bounds) is None
+        # room: some primitive is free over the planner's range (checked with shapely)
+        free = [first_violation(_primitive(pose, st, g, 4.5), obstacles, vehicle, bounds)
+                is None for st in "LSR" for g in (1, -1)]
+        assert any(free)
+    # the end itself has no room: every primitive over the range collides
+    assert not any(first_violation(_primitive(scene.goal, st, g, 4.5), obstacles, vehicle,
+                                   bounds) is None for st in "LSR" for g in (1, -1))
+    # the coarsest grid that finds room is the one returned
+    first = grow(scene.goal, checks, replace(settings, cell=settings.cells[0][0],
+                                             yaw_cell=settings.cells[0][1]))
+    if first.room:
+        assert len(first.poses) == len(tree.poses)
     # with one grid only (the fine one) and a small node budget nothing is found
     small = StageSettings(reach=4.5, time_limit=1e9, max_nodes=50)
-    assert not grow(scene.goal, checks, small, math.inf, scene.start).room
+    assert not grow(scene.goal, checks, small, math.inf).room
 
 
 def test_best_shot_is_the_exact_curve_when_free():
@@ -118,11 +136,78 @@ def test_best_shot_is_the_exact_curve_when_free():
                         (), 0.0, 0)
     assert best_shot(a, far, checks, StageSettings(reach=4.5, shot_reach=10.0),
                      math.inf) is None  # too far for a shot
+    assert best_shot(a, b, checks, StageSettings(reach=4.5, max_shots=0), math.inf) is None
+    # facing the other way: the curve is much longer than the distance in the plane
+    turned = (-3.0, 3.0, math.pi)
+    length = shortest_path(scene.start, turned, 3.0).length
+    between = 0.5 * (length + math.hypot(3.0, 3.0))
+    assert length > between + 1.0
+    c = ManoeuvreTree(turned, np.array([turned]), np.array([-1]), np.zeros(1), (), 0.0, 0)
+    assert best_shot(a, c, checks, StageSettings(reach=4.5, shot_reach=between),
+                     math.inf) is None
+    assert best_shot(a, c, checks, StageSettings(reach=4.5, shot_reach=length + 1.0),
+                     math.inf) is not None
 
 
-def test_nearest_and_chain_choice():
-    assert _nearest([(0, 0, 0), (1, 0, 3.1), (1, 0, -3.1)], (1, 0, math.pi)) in (1, 2)
+def test_open_ends_need_no_stage():
+    scene = _wall_scene(5.0)
+    checks, planning_world = _checks(scene)
+    stage = _run_stage(scene, planning_world, (scene.start, scene.goal), 0.1, 5.0)
+    assert not stage.start_tree.tight and not stage.goal_tree.tight
+    assert stage.shot is None and stage.tight_poses == 0
+    assert _end_poses(stage, (scene.start, scene.goal)) == ([scene.start], [scene.goal])
+
+
+def test_nearest_wraps_the_heading():
+    assert _nearest([(0, 0, -3.1), (0.3, 0, 3.1)], (0, 0, math.pi)) == 0
     assert _nearest([(0, 0, 0), (5, 5, 0)], (4.9, 5, 0)) == 1
+
+
+def _corridor_scene(gap: float):
+    """The car at the origin facing +x between two walls ``gap`` metres off its sides."""
+    half = 0.971 + gap
+    return scene_from_dict({
+        "name": "corridor", "bounds": {"xmin": -10, "xmax": 20, "ymin": -10, "ymax": 10},
+        "vehicle": VEHICLE, "start": [0, 0, 0], "goal": [6, 0, 0],
+        "obstacles": [{"polygon": [[-2, half], [12, half], [12, half + 1], [-2, half + 1]]},
+                      {"polygon": [[-2, -half - 1], [12, -half - 1], [12, -half],
+                                   [-2, -half]]}]})
+
+
+def test_shot_through_a_passage_narrower_than_the_planners_padding():
+    scene = _corridor_scene(0.03)  # the planner pads 0.05 m, the fine check 0.01 m
+    checks, planning_world = _checks(scene)
+    assert not planning_world.is_valid(scene.start)
+    a = ManoeuvreTree(scene.start, np.array([scene.start]), np.array([-1]), np.zeros(1),
+                      (), 0.0, 0)
+    b = ManoeuvreTree(scene.goal, np.array([scene.goal]), np.array([-1]), np.zeros(1),
+                      (), 0.0, 0)
+    shot = best_shot(a, b, checks, StageSettings(reach=4.5), math.inf)
+    assert shot is not None and shot.length == pytest.approx(6.0)
+    obstacles = [p for p in json_like_obstacles(scene)]
+    poses = shortest_path(scene.start, scene.goal, 3.0).sample(0.01)
+    assert first_violation(poses, obstacles, VEHICLE) is None
+
+
+def json_like_obstacles(scene):
+    from shapely.geometry import Polygon as ShapelyPolygon
+
+    return [ShapelyPolygon(o.vertices) for o in scene.obstacles]
+
+
+@pytest.mark.skipif(not TPCAP7.is_file(), reason="../shared/tpcap not present")
+def test_stage_leaves_case7():
+    """TPCAP Case 7's slot: the way out needs the fine check and the finest grid."""
+    from rs_ompl.world import load_tpcap
+
+    scene = load_tpcap(TPCAP7)
+    checks, _ = _checks(scene)
+    tree = grow_refining(scene.goal, checks, StageSettings(reach=4.5, time_limit=1e9),
+                         math.inf)
+    assert tree.room
+    obstacles, vehicle, _ = tpcap_obstacles(TPCAP7)
+    chain = scene.to_file_frame(_sample_chain(tree.chain(tree.room[0]), 3.0055932159382563))
+    assert first_violation(chain, obstacles, vehicle) is None
 
 
 class _State:
