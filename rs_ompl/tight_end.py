@@ -10,7 +10,8 @@ well, 0.05, 0.15 and 0.4 m, made the search on TPCAP Case 7 three times slower, 
 least ``room_needed`` of the six primitives are free over the planner's whole range by the
 planner's own motion check (so the pose is valid for the planner); a pose with room is a
 leaf. The search stops at
-``max_room`` poses with room, at ``max_nodes`` expanded poses, or at its time budget; it runs
+``max_room`` poses with room, when the poses left are ``room_slack`` longer to reach than the
+first pose with room, at ``max_nodes`` expanded poses, or at its time budget; it runs
 on a coarse grid first and on finer ones only when that finds no room (:func:`grow_refining`).
 The poses with room become extra start states (or goal states) of OMPL's planner, and the
 manoeuvre from the end to the pose the planner's path uses is stitched to that path.
@@ -57,11 +58,12 @@ class StageSettings:
     ``reach``: the room test length (the planner's range); ``room_needed``: free primitives
     (of six) for a pose to have room; ``max_room``: stop after this many poses with room;
     ``max_nodes``: poses expanded at most; ``time_limit``: seconds for both ends together;
-    ``max_move``: the longest move; ``min_move``: shorter free moves are not added; ``cell``
-    and ``yaw_cell``: the grid (metres, radians) under which two poses count as the same
-    (``cells``: the grids :func:`grow_refining` tries in turn); ``shot_reach``: exact shots are
-    tried only between poses at most this far apart (Reeds-Shepp length); ``max_shots``: shots
-    checked at most.
+    ``max_move``: the longest move; ``room_slack``: after the first pose with room, only
+    poses at most this much longer to reach are expanded; ``min_move``: shorter free moves
+    are not added; ``cell`` and ``yaw_cell``: the grid (metres, radians) under which two
+    poses count as the same (``cells``: the grids :func:`grow_refining` tries in turn);
+    ``shot_reach``: exact shots are tried only between poses at most this far apart
+    (Reeds-Shepp length); ``max_shots``: shots checked at most.
     """
 
     reach: float
@@ -78,6 +80,7 @@ class StageSettings:
     shot_reach: float = 15.0
     max_shots: int = 300
     max_move: float = 0.5
+    room_slack: float = 0.25
 
 
 @dataclass(frozen=True, eq=False)
@@ -195,6 +198,8 @@ def grow(end, checks: Checks, settings: StageSettings, deadline: float | None = 
         if i in done:
             continue
         c = cost[i]
+        if room and c > cost[room[0]] + settings.room_slack:
+            break  # the rest would be longer ways out than the cheapest by more than the slack
         done.add(i)
         moves, free = _moves(checks, poses[i], settings)
         if free >= settings.room_needed:

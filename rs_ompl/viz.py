@@ -113,17 +113,17 @@ def draw_scene(ax, scene) -> None:
     ax.set_aspect("equal")
 
 
-def draw_trees(ax, trees) -> None:
-    """The tight-end stage's manoeuvre trees (``PlanResult.trees``): one line per move,
-    poses with room as green dots."""
+def draw_trees(ax, trees, lw: float = 0.5) -> None:
+    """The tight-end stage's manoeuvre trees (``PlanResult.trees``): one line per move of
+    the rear-axle midpoint."""
     for poses, parent in trees:
         for i in range(1, len(poses)):
             p, q = poses[parent[i]], poses[i]
-            ax.plot([p[0], q[0]], [p[1], q[1]], color="tab:olive", lw=0.5, alpha=0.7, zorder=3)
-        ax.plot(poses[1:, 0], poses[1:, 1], ".", color="tab:olive", ms=1.5, zorder=3)
+            ax.plot([p[0], q[0]], [p[1], q[1]], color="tab:olive", lw=lw, alpha=0.8, zorder=4)
+        ax.plot(poses[1:, 0], poses[1:, 1], ".", color="tab:olive", ms=2 * lw, zorder=4)
 
 
-def _tree_inset(ax, scene, result, margin: float = 2.5) -> None:
+def _tree_inset(ax, scene, result, margin: float = 3.0) -> None:
     """A zoomed inset around the manoeuvre trees: obstacles, trees and the path."""
     from matplotlib.patches import Polygon
 
@@ -134,9 +134,12 @@ def _tree_inset(ax, scene, result, margin: float = 2.5) -> None:
     for obstacle in scene.obstacles:
         inset.add_patch(Polygon(obstacle.outline() + np.array([ox, oy]), closed=True,
                                 color="0.55", alpha=0.8, zorder=2))
-    draw_trees(inset, result.trees)
+    draw_trees(inset, result.trees, lw=1.0)
     if result.solved:
-        draw_paths(inset, result.edges(), scene.origin, arrows=0)
+        for pose in result.poses(0.2):
+            if np.all(np.abs(pose[:2] - 0.5 * (lo + hi)) < 0.5 * (hi - lo)):
+                inset.add_patch(Polygon(scene.vehicle.footprints([pose])[0], closed=True,
+                                        fill=False, lw=0.3, color="0.35", zorder=3))
     for pose, colour in ((scene.start, "tab:green"), (scene.goal, "tab:purple")):
         corners = scene.vehicle.footprints([pose])[0] + np.array([ox, oy])
         inset.add_patch(Polygon(corners, closed=True, fill=False, lw=1.5, color=colour,
@@ -148,7 +151,7 @@ def _tree_inset(ax, scene, result, margin: float = 2.5) -> None:
     inset.set_aspect("equal")
     inset.set_xticks([])
     inset.set_yticks([])
-    inset.set_title("manoeuvre trees (zoom)", fontsize=8)
+    inset.set_title("zoom: manoeuvre tree (olive), footprints of the path", fontsize=8)
 
 
 def plot_plan(scene, result, filename: str, footprints: int = 12,

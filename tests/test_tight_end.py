@@ -310,3 +310,54 @@ def test_cli_prints_the_stage_and_exit_codes(tmp_path, capsys):
     assert main(["plan", str(GAP), "--time", "1", "--seed", "1", "--no-tight-end"]) == 1
     assert "stage:    off" in capsys.readouterr().out
     assert main(["plan", str(GAP), "--time", "-1"]) == 2
+
+
+def test_shortcut_cuts_free_detours_only():
+    scene = _corridor_scene(0.03)  # free for the fine check, not for the planner's
+    checks, _ = _checks(scene)
+    tree = ManoeuvreTree(scene.start, np.array([scene.start]), np.array([-1]), np.zeros(1),
+                         (0,), 0.0, 0)
+    stage = Stage(tree, tree, None, 0.0, checks)
+    chain = [(0.0, 0.0, 0.0), (2.0, 0.0, 0.0), (4.0, 0.0, 0.0), (6.0, 0.0, 0.0)]
+    assert stage.shortcut(chain, math.inf) == [chain[0], chain[-1]]
+    assert stage.shortcut(chain, -math.inf) == chain  # no time: kept as it is
+    wall = _wall_scene(1.0)  # a wall 1 m ahead: the straight shot to (6, 0) collides
+    wall_checks, _ = _checks(wall)
+    around = Stage(tree, tree, None, 0.0, wall_checks)
+    detour = [(0.0, 0.0, 0.0), (0.0, 0.0, 0.0 + 1e-3), (-3.0, 0.0, 0.0)]
+    assert around.shortcut(detour, math.inf) == [detour[0], detour[-1]]
+    # the shortest curve to (0, 0, pi) turns forwards into the wall: the chain stays
+    blocked = [(0.0, 0.0, 0.0), (-4.0, 0.0, 0.0), (0.0, 0.0, math.pi)]
+    assert around.shortcut(blocked, math.inf) == blocked
+
+
+def _setup(valid):
+    from rs_ompl.ompl_plugin.compat import ob, og
+
+    space = ob.SE2StateSpace()
+    bounds = ob.RealVectorBounds(2)
+    bounds.setLow(-10)
+    bounds.setHigh(10)
+    space.setBounds(bounds)
+    ss = og.SimpleSetup(space)
+    ss.setStateValidityChecker(ob.StateValidityCheckerFn(valid))
+    start, goal = ob.State(space), ob.State(space)
+    start().setX(0.0)
+    goal().setX(5.0)
+    goal().setY(5.0)
+    ss.setStartAndGoalStates(start, goal)
+    algo = og.RRTstar(ss.getSpaceInformation())
+    ss.setPlanner(algo)
+    ss.setup()
+    ss.solve(0.2)
+    return algo, ss.getSpaceInformation()
+
+
+def test_left_root_tells_a_trapped_start():
+    from rs_ompl.planning import _left_root
+
+    assert _left_root(*_setup(lambda s: True), "rrtstar")
+    # only states within 1 mm of the start are valid: the tree cannot leave its root
+    trapped = _setup(lambda s: abs(s.getX()) < 1e-3 and abs(s.getY()) < 1e-3)
+    assert not _left_root(*trapped, "rrtstar")
+    assert not _left_root(*_setup(lambda s: True), "bitstar")  # its data is not read
