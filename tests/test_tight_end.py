@@ -96,6 +96,9 @@ def test_stage_leaves_the_tight_gap():
     settings = StageSettings(reach=4.5, time_limit=1e9)  # node-limited: deterministic
     tree = grow_refining(scene.goal, checks, settings, math.inf)
     assert tree.tight and tree.room
+    # Dijkstra: the first pose with room is the cheapest; the others within the slack
+    costs = [tree.cost[i] for i in tree.room]
+    assert costs[0] == min(costs) and max(costs) <= costs[0] + settings.room_slack
     obstacles, vehicle, bounds = json_obstacles(GAP)
     for i in tree.room:
         pose = tuple(tree.poses[i])
@@ -361,3 +364,35 @@ def test_left_root_tells_a_trapped_start():
     trapped = _setup(lambda s: abs(s.getX()) < 1e-3 and abs(s.getY()) < 1e-3)
     assert not _left_root(*trapped, "rrtstar")
     assert not _left_root(*_setup(lambda s: True), "bitstar")  # its data is not read
+
+
+def test_stage_skips_a_start_end_the_planner_left():
+    scene = load_scene(GAP)
+    checks, _ = _checks(scene)
+    settings = StageSettings(reach=4.5, time_limit=1e9)
+    from rs_ompl.tight_end import run_stage
+
+    stage = run_stage(scene.goal, scene.start, checks, settings, grow_start=False)
+    assert not stage.start_tree.tight and len(stage.start_tree.poses) == 1
+    assert run_stage(scene.goal, scene.start, checks, settings).start_tree.tight
+
+
+def test_bench_runs_keep_the_stage_setting_apart():
+    from rs_ompl.bench.runs import RunSpec
+
+    on = RunSpec("scenes/x.json", "rrtstar", "geometric", 1, 10.0)
+    off = RunSpec("scenes/x.json", "rrtstar", "geometric", 1, 10.0, tight_end=False)
+    assert on.key == "x__rrtstar__geometric__t10__s1" and off.key == on.key + "__nostage"
+
+
+def test_a_hung_run_becomes_an_error_record(monkeypatch):
+    import subprocess
+
+    from rs_ompl.bench import runs
+
+    def hang(*args, timeout=None, **kwargs):
+        raise subprocess.TimeoutExpired(args[0], timeout)
+
+    monkeypatch.setattr(runs.subprocess, "run", hang)
+    record = runs.execute_in_subprocess(runs.RunSpec("scenes/x.json", "rrtstar", "ompl", 1, 1.0))
+    assert record["error"] == "timed out after 65 s" and record["solved"] is False

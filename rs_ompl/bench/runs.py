@@ -66,9 +66,14 @@ def execute_in_subprocess(spec: RunSpec) -> dict:
     A crash or error of the run becomes a record with ``error`` set, not an exception.
     """
     payload = json.dumps(asdict(spec))
-    proc = subprocess.run([sys.executable, "-m", "rs_ompl.bench.worker", payload],
-                          capture_output=True, text=True,
-                          timeout=max(60.0, 5 * spec.time_limit + 60.0))
+    limit = max(60.0, 5 * spec.time_limit + 60.0)
+    try:
+        proc = subprocess.run([sys.executable, "-m", "rs_ompl.bench.worker", payload],
+                              capture_output=True, text=True, timeout=limit)
+    except subprocess.TimeoutExpired:  # a hung run is a result too, not the end of the sweep
+        return {**asdict(spec), "key": spec.key, "scene_name": spec.scene_stem,
+                "solved": False, "exact": False, "error": f"timed out after {limit:g} s",
+                "length": None, "time": math.nan, "progress": []}
     lines = proc.stdout.strip().splitlines()
     if proc.returncode != 0 or not lines:
         tail = (proc.stderr.strip().splitlines() or [f"exit status {proc.returncode}"])[-1]
