@@ -328,7 +328,8 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
                                    grow_start=not _left_root(algo, si, planner))
                 stage_done = time.perf_counter() - t0
                 starts, goals = _end_poses(stage, ends)
-                _add_ends(ss, si, ompl_space, starts, goals)
+                if len(starts) + len(goals) > 2:  # else the problem stays as it was
+                    _add_ends(ss, si, ompl_space, starts, goals)
         status = ss.solve(_condition(monitor))
         solved = bool(ss.haveSolutionPath())
         exact = bool(ss.haveExactSolutionPath())
