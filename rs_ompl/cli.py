@@ -1,34 +1,35 @@
-"""The ``rs-ompl`` command line."""
+"""The rs-ompl command line: exact Reeds-Shepp paths, planning in scenes, benchmarks.
+
+Exit status: 0 solved, 1 not solved, 2 bad input (including an output that cannot be
+written), 130 interrupted (Ctrl-C).
+"""
 
 from __future__ import annotations
 
 import argparse
-import json
 import sys
-from pathlib import Path
 
-from . import shortest_path
+from . import __version__
+from .argtypes import (
+    HelpFormatter,
+    check_output_file,
+    positive_float,
+    protect_negative_numbers,
+    seed,
+    write_output,
+)
+from .jsonsafe import dumps
+from .world.bundled import bundled_scenes, resolve_scene
 
-SCENES_DIR = Path(__file__).resolve().parent.parent / "scenes"
-
-
-def bundled_scenes() -> list[Path]:
-    """The scene files shipped in the repository's ``scenes/`` folder."""
-    return sorted(SCENES_DIR.glob("*.json"))
-
-
-def resolve_scene(name: str) -> Path:
-    """A scene file path from a path or the name of a bundled scene."""
-    path = Path(name)
-    if path.is_file():
-        return path
-    for candidate in bundled_scenes():
-        if candidate.stem == name:
-            return candidate
-    raise ValueError(f"SCENE: no such file or bundled scene: {name!r} (see 'rs-ompl scenes')")
+__all__ = ["build_parser", "bundled_scenes", "main", "resolve_scene", "run"]
+# Most poses `rs-ompl plan --json` writes (the path sampled every --step metres).
+MAX_JSON_POSES = 10_000_000
 
 
 def _cmd_path(args: argparse.Namespace) -> int:
+    from . import shortest_path
+
+    check_output_file("--plot", args.plot)
     start = (args.X0, args.Y0, args.YAW0)
     goal = (args.X1, args.Y1, args.YAW1)
     path, stats = shortest_path(start, goal, args.radius, explain=True)
@@ -36,7 +37,7 @@ def _cmd_path(args: argparse.Namespace) -> int:
         out = path.to_dict()
         out["solve"] = {"case": stats.case, "paper_type": stats.paper_type,
                         "transform": stats.transform, "candidates": stats.candidates}
-        print(json.dumps(out, indent=2))
+        print(dumps(out, indent=2))
     else:
         print(f"word:       {path.word}")
         print(f"paper word: {path.paper_word}")
@@ -48,7 +49,7 @@ def _cmd_path(args: argparse.Namespace) -> int:
     if args.plot:
         from .viz import plot_path
 
-        plot_path(path, args.plot)
+        write_output("--plot", args.plot, lambda f: plot_path(path, f))
         print(f"plot written to {args.plot}", file=sys.stderr)
     return 0
 
@@ -62,11 +63,52 @@ def _cmd_scenes(args: argparse.Namespace) -> int:
     return 0
 
 
-def _cmd_plan(args: argparse.Namespace) -> int:
-    from .planning import plan
+def _load_plan_scene(args: argparse.Namespace):
     from .world.scene import load_any
 
-    scene = load_any(resolve_scene(args.scene), max_steer=args.max_steer)
+    path = resolve_scene(args.scene)
+    is_tpcap = str(path).lower().endswith(".csv")
+    if args.max_steer is not None and not is_tpcap:
+        raise ValueError("--max-steer: applies to TPCAP cases only; a JSON scene sets "
+                         "vehicle.turning_radius or vehicle.max_steer")
+    return load_any(path, max_steer=0.75 if args.max_steer is None else args.max_steer)
+
+
+def _write_plan_outputs(args: argparse.Namespace, scene, result) -> None:
+    if args.json:
+        if result.solved and result.length / args.step > MAX_JSON_POSES:
+            raise ValueError(f"--step {args.step:g}: a {result.length:.3g} m path would need "
+                             f"{result.length / args.step:.3g} poses (at most "
+                             f"{MAX_JSON_POSES:.0e})")
+        text = result.to_json(args.step)
+        write_output("--json", args.json, lambda f: _write_text(f, text))
+        print(f"wrote {args.json}", file=sys.stderr)
+    if args.plot:
+        from .viz import plot_plan
+
+        write_output("--plot", args.plot, lambda f: plot_plan(scene, result, f))
+        print(f"wrote {args.plot}", file=sys.stderr)
+    if args.gif:
+        if result.solved:
+            from .viz import animate_plan
+
+            write_output("--gif", args.gif, lambda f: animate_plan(scene, result, f))
+            print(f"wrote {args.gif}", file=sys.stderr)
+        else:
+            print("no GIF: the problem was not solved", file=sys.stderr)
+
+
+def _write_text(filename: str, text: str) -> None:
+    with open(filename, "w") as fh:
+        fh.write(text)
+
+
+def _cmd_plan(args: argparse.Namespace) -> int:
+    from .planning import plan
+
+    for option in ("--json", "--plot", "--gif"):
+        check_output_file(option, getattr(args, option[2:]))
+    scene = _load_plan_scene(args)
     print(f"planning {scene.name} with {args.planner} on the {args.space} space for "
           f"{args.time} s ...", file=sys.stderr, flush=True)
     result = plan(scene, args.planner, args.time, args.space, args.seed, not args.no_simplify,
@@ -80,58 +122,68 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     print(f"time:     {result.planning_time:.2f} s")
     print("stats:    " + ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
                                    for k, v in result.stats.items()))
-    if args.json:
-        Path(args.json).write_text(result.to_json(args.step))
-        print(f"wrote {args.json}", file=sys.stderr)
-    if args.plot:
-        from .viz import plot_plan
-
-        plot_plan(scene, result, args.plot)
-        print(f"wrote {args.plot}", file=sys.stderr)
-    if args.gif:
-        if result.solved:
-            from .viz import animate_plan
-
-            animate_plan(scene, result, args.gif)
-            print(f"wrote {args.gif}", file=sys.stderr)
-        else:
-            print("no GIF: the problem was not solved", file=sys.stderr)
+    _write_plan_outputs(args, scene, result)
     return 0 if result.solved else 1
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="rs-ompl", description=__doc__)
-    sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("path", help="shortest Reeds-Shepp path between two poses")
+def _add_path_parser(sub) -> None:
+    p = sub.add_parser("path", help="shortest Reeds-Shepp path between two poses",
+                       description="The shortest Reeds-Shepp path from (X0, Y0, YAW0) to "
+                       "(X1, Y1, YAW1); negative numbers such as -1e-3 are values.",
+                       formatter_class=HelpFormatter)
     for name in ("X0", "Y0", "YAW0", "X1", "Y1", "YAW1"):
-        p.add_argument(name, type=float, help="metres" if "YAW" not in name else "radians")
+        p.add_argument(name, type=float, help="radians" if "YAW" in name else "metres")
     p.add_argument("--radius", type=float, default=1.0, help="turning radius in metres")
     p.add_argument("--json", action="store_true", help="print the path as JSON")
     p.add_argument("--plot", metavar="FILE.png", help="draw the path (needs matplotlib)")
     p.set_defaults(func=_cmd_path)
 
+
+def _add_plan_parser(sub) -> None:
     from .ompl_plugin.planners import PLANNERS, RESOLUTION
 
-    q = sub.add_parser("plan", help="plan a manoeuvre in a scene (JSON scene or TPCAP CSV)")
+    q = sub.add_parser("plan", help="plan a manoeuvre in a scene (JSON scene or TPCAP CSV)",
+                       description="Plan with an OMPL planner on our Reeds-Shepp space (or "
+                       "OMPL's) among FCL-checked obstacles. Exit status 0 solved, 1 not "
+                       "solved, 2 bad input, 130 interrupted.",
+                       formatter_class=HelpFormatter)
     q.add_argument("scene", metavar="SCENE", help="scene file, TPCAP .csv, or bundled name")
-    q.add_argument("--planner", default="rrtstar", choices=sorted(PLANNERS))
-    q.add_argument("--time", type=float, default=5.0, help="planning time limit in seconds")
-    q.add_argument("--space", default="geometric", choices=("geometric", "ompl"))
-    q.add_argument("--seed", type=int, default=None)
-    q.add_argument("--resolution", type=float, default=RESOLUTION,
+    q.add_argument("--planner", default="rrtstar", choices=sorted(PLANNERS),
+                   help="OMPL planner")
+    q.add_argument("--time", type=positive_float, default=5.0,
+                   help="planning time limit in seconds")
+    q.add_argument("--space", default="geometric", choices=("geometric", "ompl"),
+                   help="our Reeds-Shepp space (geometric) or OMPL's ReedsSheppStateSpace")
+    q.add_argument("--seed", type=seed, default=None,
+                   help="OMPL random seed, 1 to 2**64-1 (default: OMPL's own seed)")
+    q.add_argument("--resolution", type=positive_float, default=RESOLUTION,
                    help="largest body motion between checked footprints, metres")
-    q.add_argument("--max-steer", type=float, default=0.75,
-                   help="TPCAP only: maximum steering angle in radians")
-    q.add_argument("--no-simplify", action="store_true")
+    q.add_argument("--max-steer", type=positive_float, default=None,
+                   help="TPCAP cases only: maximum steering angle in radians (default 0.75)")
+    q.add_argument("--no-simplify", action="store_true",
+                   help="keep the planner's path as it is (no shortcutting)")
     q.add_argument("--grow-from", default="auto", choices=("auto", "start", "goal"),
                    help="the end the tree grows from (auto: the one with less clearance)")
-    q.add_argument("--plot", metavar="OUT.png")
-    q.add_argument("--gif", metavar="OUT.gif")
-    q.add_argument("--json", metavar="OUT.json")
-    q.add_argument("--step", type=float, default=0.1, help="pose spacing in --json, metres")
+    q.add_argument("--plot", metavar="OUT.png", help="draw the scene and the path")
+    q.add_argument("--gif", metavar="OUT.gif", help="animate the car along the path")
+    q.add_argument("--json", metavar="OUT.json", help="write the result as JSON")
+    q.add_argument("--step", type=positive_float, default=0.1,
+                   help="pose spacing in --json, metres")
     q.set_defaults(func=_cmd_plan)
 
-    s = sub.add_parser("scenes", help="list the bundled scenes")
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="rs-ompl", description="Exact time-optimal Reeds-Shepp paths (Wang, Chen, "
+        "Soueres) as an OMPL state space: paths, planning in scenes, benchmarks. Exit status: "
+        "0 solved, 1 not solved, 2 bad input, 130 interrupted.")
+    parser.add_argument("--version", action="version",
+                        version=f"rs-ompl {__version__} (for ompl 1.7.0)")
+    sub = parser.add_subparsers(dest="command", required=True)
+    _add_path_parser(sub)
+    _add_plan_parser(sub)
+    s = sub.add_parser("scenes", help="list the bundled scenes",
+                       description="The bundled scenes: name and description.")
     s.set_defaults(func=_cmd_scenes)
 
     from .bench.cli import add_parser as add_bench
@@ -142,7 +194,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(protect_negative_numbers(sys.argv[1:] if argv is None else argv))
     try:
         return args.func(args)
     except (ValueError, TypeError, RuntimeError) as exc:

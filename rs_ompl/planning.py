@@ -8,7 +8,6 @@ same world, validity checker, objective and planner settings, for comparison.
 
 from __future__ import annotations
 
-import json
 import math
 import signal
 import threading
@@ -17,9 +16,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .jsonsafe import dumps
 from .ompl_plugin.compat import ob, og, ou
 from .ompl_plugin.motion_validator import ReedsSheppMotionValidator
-from .ompl_plugin.planners import PLANNERS, RESOLUTION
+from .ompl_plugin.planners import MAX_SEED, PLANNERS, RESOLUTION
 from .ompl_plugin.state_space import GeometricReedsSheppStateSpace
 from .rs.path import Path, Segment
 from .rs.solver import shortest_path
@@ -128,7 +128,8 @@ class PlanResult:
         }
 
     def to_json(self, step: float = 0.1) -> str:
-        return json.dumps(self.to_dict(step))
+        """Strict JSON (no ``Infinity``/``NaN``: an unsolved length is ``null``)."""
+        return dumps(self.to_dict(step))
 
 
 def _describe_invalid(world: World, pose, what: str) -> str | None:
@@ -253,8 +254,9 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
         raise ValueError(f"resolution must be a positive number of metres, got {resolution!r}")
     if grow_from not in GROW_FROM:
         raise ValueError(f"grow_from must be one of {GROW_FROM}, got {grow_from!r}")
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 1):
-        raise ValueError(f"seed must be a positive integer (OMPL's rule), got {seed!r}")
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int)
+                             or not 1 <= seed <= MAX_SEED):
+        raise ValueError(f"seed must be an integer in [1, 2**64 - 1] (OMPL's rule), got {seed!r}")
     check_sampling(scene, resolution)
     world = World(scene)  # the true footprint: problem checks and the final re-check
     planning_world = World(scene, padding=0.5 * resolution)  # conservative discrete checks

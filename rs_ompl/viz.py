@@ -15,15 +15,16 @@ FORWARD_COLOUR = "tab:blue"
 BACKWARD_COLOUR = "tab:red"
 
 
-def _pyplot():
+def subplots(*args, figsize=(7, 6), **kwargs):
+    """A matplotlib ``Figure`` and its axes, without pyplot: no backend is switched and no
+    global figure is left open (``plt.show()`` in a notebook keeps working). Saving picks the
+    writer from the file name."""
     try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        from matplotlib.figure import Figure
     except ImportError as exc:  # pragma: no cover - depends on the environment
         raise RuntimeError("plotting needs matplotlib: pip install 'rs_ompl[plot]'") from exc
-    return plt
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(*args, **kwargs)
 
 
 def draw_paths(ax, paths: list[Path], offset=(0.0, 0.0), arrows: int = 12) -> None:
@@ -75,8 +76,7 @@ def _pose_marker(ax, pose, colour, size) -> None:
 
 def plot_path(path: Path, filename: str) -> None:
     """Write a PNG of one path to ``filename``."""
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(7, 6))
+    fig, ax = subplots(figsize=(7, 6))
     draw_paths(ax, [path])
     size = 0.6 * path.turning_radius
     _pose_marker(ax, path.start, "tab:green", size)
@@ -89,7 +89,6 @@ def plot_path(path: Path, filename: str) -> None:
     _legend(ax)
     fig.tight_layout()
     fig.savefig(filename, dpi=110)
-    plt.close(fig)
 
 
 def draw_scene(ax, scene) -> None:
@@ -117,8 +116,7 @@ def plot_plan(scene, result, filename: str, footprints: int = 12) -> None:
     """Write a PNG of a scene and a plan: path, gears, cusps, footprints along the way."""
     from matplotlib.patches import Polygon
 
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(9, 7))
+    fig, ax = subplots(figsize=(9, 7))
     draw_scene(ax, scene)
     title = f"{scene.name}: {result.planner} / {result.space}"
     if result.solved:
@@ -138,7 +136,6 @@ def plot_plan(scene, result, filename: str, footprints: int = 12) -> None:
     ax.grid(True, alpha=0.3)
     fig.tight_layout()
     fig.savefig(filename, dpi=110)
-    plt.close(fig)
 
 
 def animate_plan(scene, result, filename: str, frames: int = 80, fps: int = 15) -> None:
@@ -148,8 +145,7 @@ def animate_plan(scene, result, filename: str, frames: int = 80, fps: int = 15) 
     from matplotlib.animation import FuncAnimation, PillowWriter
     from matplotlib.patches import Polygon
 
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(7, 5.5))
+    fig, ax = subplots(figsize=(7, 5.5))
     draw_scene(ax, scene)
     draw_paths(ax, result.edges(), scene.origin, arrows=0)
     poses = result.poses(max(result.length / frames, 1e-3))
@@ -164,4 +160,3 @@ def animate_plan(scene, result, filename: str, frames: int = 80, fps: int = 15) 
 
     anim = FuncAnimation(fig, update, frames=len(poses), blit=True)
     anim.save(filename, writer=PillowWriter(fps=fps))
-    plt.close(fig)

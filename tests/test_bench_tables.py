@@ -8,12 +8,12 @@ import pytest
 from rs_ompl.bench.tables import (
     cost_at,
     family_rows,
-    json_safe,
     median_ratio_interval,
     missed_targets,
     summary_rows,
     target_rows,
 )
+from rs_ompl.jsonsafe import json_safe
 
 
 def record(scene, space, seed, length, vertices, progress, planner="rrtstar", time=5.0):

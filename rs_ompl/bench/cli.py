@@ -7,69 +7,105 @@ import os
 import sys
 from pathlib import Path
 
+from ..argtypes import HelpFormatter, int_range, positive_float
+from ..world.bundled import bundled_scenes, resolve_scene
+
 DEFAULT_PLANNERS = ("rrtstar", "prmstar", "bitstar", "informedrrtstar")
 TPCAP_DIR = Path(__file__).resolve().parents[2].parent / "shared" / "tpcap"
 
 
 def default_scenes() -> list[Path]:
     """The bundled scenes and, when present, the TPCAP cases."""
-    from ..cli import bundled_scenes
-
     cases = sorted(TPCAP_DIR.glob("Case*.csv"), key=lambda p: int(p.stem[4:])) \
         if TPCAP_DIR.is_dir() else []
     return bundled_scenes() + cases
 
 
+# Most runs one sweep may hold (a typo such as --seeds 1000000 would otherwise build them all).
+MAX_RUNS = 1_000_000
+
+
 def add_parser(sub) -> None:
     from ..ompl_plugin.planners import PLANNERS
 
-    bench = sub.add_parser("bench", help="benchmark planners: ours vs OMPL's Reeds-Shepp space")
+    bench = sub.add_parser("bench", help="benchmark planners: ours vs OMPL's Reeds-Shepp space",
+                           description="Benchmark planners with our Reeds-Shepp space against "
+                           "OMPL's ReedsSheppStateSpace.")
     bsub = bench.add_subparsers(dest="bench_command", required=True)
-    p = bsub.add_parser("planners", help="run a sweep (resumable; one process per run)")
+    p = bsub.add_parser("planners", help="run a sweep (resumable; one process per run)",
+                        description="Run every scene x planner x space x seed, one fresh "
+                        "process per run; finished runs are kept in OUT/runs and an "
+                        "interrupted sweep (Ctrl-C) resumes when run again.",
+                        formatter_class=HelpFormatter)
     p.add_argument("--scenes", nargs="*", help="scene files or bundled names (default: all "
                    "bundled scenes and ../shared/tpcap cases)")
     p.add_argument("--planners", nargs="*", default=list(DEFAULT_PLANNERS),
-                   choices=sorted(PLANNERS))
+                   choices=sorted(PLANNERS), help="OMPL planners")
     p.add_argument("--spaces", nargs="*", default=["geometric", "ompl"],
-                   choices=["geometric", "ompl"])
-    p.add_argument("--seeds", type=int, default=10)
-    p.add_argument("--time", type=float, default=5.0, help="seconds per run")
-    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="local processes")
-    p.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://HOST:8786")
+                   choices=["geometric", "ompl"], help="state spaces: ours, OMPL's")
+    p.add_argument("--seeds", type=int_range(1, 100_000), default=10,
+                   help="runs per scene, planner and space (seeds 1..N)")
+    p.add_argument("--time", type=positive_float, default=5.0, help="seconds per run")
+    p.add_argument("--jobs", type=int_range(1, 1024), default=os.cpu_count() or 1,
+                   help="local worker processes")
+    p.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://HOST:8786 "
+                   "(default: local processes)")
     p.add_argument("--out", default="bench-results", help="results folder")
-    p.add_argument("--no-report", action="store_true")
+    p.add_argument("--no-report", action="store_true", help="skip the plots and summary")
     p.set_defaults(func=cmd_planners)
-    r = bsub.add_parser("report", help="plots and a Markdown summary of a results folder")
+    r = bsub.add_parser("report", help="plots and a Markdown summary of a results folder",
+                        description="Plots, summary.md and summary.json of a sweep.",
+                        formatter_class=HelpFormatter)
     r.add_argument("results", metavar="RESULTS", help="results folder or results.json")
     r.add_argument("--speed", default="benchmarks/results/solver_speed.json",
                    help="solver_speed.py output to include")
     r.set_defaults(func=cmd_report)
 
 
+def check_out_folder(out: str) -> Path:
+    """``--out`` as a folder that exists (created) and can be written; ValueError otherwise."""
+    path = Path(out)
+    if path.exists() and not path.is_dir():
+        raise ValueError(f"--out {out}: exists and is not a folder")
+    try:
+        (path / "runs").mkdir(parents=True, exist_ok=True)
+        probe = path / "runs" / ".write-test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        raise ValueError(f"--out {out}: cannot write there: {exc.strerror or exc}") from None
+    return path
+
+
 def cmd_planners(args: argparse.Namespace) -> int:
-    from ..cli import resolve_scene
     from .formats import write_all
     from .report import write_report
     from .sweep import make_specs, run_sweep
 
-    if args.seeds < 1 or args.time <= 0:
-        raise ValueError("--seeds must be >= 1 and --time positive")
     scenes = [resolve_scene(s) for s in args.scenes] if args.scenes else default_scenes()
+    runs = len(scenes) * len(args.planners) * len(args.spaces) * args.seeds
+    if runs > MAX_RUNS:
+        raise ValueError(f"--seeds {args.seeds}: {runs} runs in one sweep (at most {MAX_RUNS})")
+    if not runs:
+        raise ValueError("nothing to run: give at least one scene, planner and space")
+    out = check_out_folder(args.out)
     specs = make_specs([str(Path(s).resolve()) for s in scenes], args.planners, args.spaces,
                        args.seeds, args.time)
+    dropped = runs - len(specs)
     print(f"{len(specs)} runs ({len(scenes)} scenes x {len(args.planners)} planners x "
-          f"{len(args.spaces)} spaces x {args.seeds} seeds, {args.time:g} s each) -> {args.out}",
+          f"{len(args.spaces)} spaces x {args.seeds} seeds, {args.time:g} s each) -> {out}"
+          + (f"; {dropped} duplicate runs (a scene given twice) dropped" if dropped else ""),
           file=sys.stderr)
     try:
-        records = run_sweep(specs, args.out, args.jobs, args.scheduler)
+        records = run_sweep(specs, out, args.jobs, args.scheduler)
     except KeyboardInterrupt:
         print("\ninterrupted: finished runs are kept; run the same command to resume",
               file=sys.stderr)
         return 130
-    files = write_all(records, args.out)
+    files = write_all(records, out)
     print("wrote " + ", ".join(str(p) for p in files.values()), file=sys.stderr)
     if not args.no_report:
-        print(f"wrote {write_report(args.out)}", file=sys.stderr)
+        print(f"wrote {write_report(out)}", file=sys.stderr)
     return 0
 
 
@@ -78,5 +114,9 @@ def cmd_report(args: argparse.Namespace) -> int:
 
     if not Path(args.results).exists():
         raise ValueError(f"RESULTS: no such folder or file: {args.results}")
-    print(f"wrote {write_report(args.results, speed_json=args.speed)}")
+    try:
+        print(f"wrote {write_report(args.results, speed_json=args.speed)}")
+    except OSError as exc:
+        raise ValueError(f"RESULTS {args.results}: cannot write the report: "
+                         f"{exc.strerror or exc}") from None
     return 0

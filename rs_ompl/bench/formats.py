@@ -13,11 +13,15 @@ import csv
 import json
 import math
 import platform
+import shutil
 import sqlite3
+import tempfile
 import time
 from collections import defaultdict
 from pathlib import Path
 
+from ..jsonsafe import dumps
+from .runs import safe_name
 from .tables import scene_name
 
 SPACE_LABEL = {"geometric": "rs_ompl", "ompl": "OMPL_ReedsShepp"}
@@ -77,7 +81,7 @@ def write_csv(records: list[dict], path) -> None:
 
 
 def write_json(records: list[dict], path) -> None:
-    Path(path).write_text(json.dumps(records, indent=1))
+    Path(path).write_text(dumps(records, indent=1))
 
 
 def _by_experiment(records: list[dict]) -> dict:
@@ -93,6 +97,7 @@ def write_ompl_log(records: list[dict], folder, version: str = "1.7.0") -> list[
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     files = []
+    used: set[str] = set()
     for (scene, limit), planners in _by_experiment(records).items():
         lines = [f"OMPL version {version}", f"Experiment {scene}",
                  f"Running on {platform.node() or 'localhost'}",
@@ -122,10 +127,20 @@ def write_ompl_log(records: list[dict], folder, version: str = "1.7.0") -> list[
                     cells.append(f"{t!r},{cost_s},{iters_s},")
                 lines.append(";".join(cells))
             lines.append(".")
-        path = folder / f"{scene}_t{limit:g}.log"
+        path = folder / _unique(f"{safe_name(scene)}_t{limit:g}", used, ".log")
         path.write_text("\n".join(lines) + "\n")
         files.append(path)
     return files
+
+
+def _unique(stem: str, used: set[str], suffix: str) -> str:
+    """``stem + suffix``, or with a counter when sanitised names collide."""
+    name, n = stem + suffix, 1
+    while name in used:
+        n += 1
+        name = f"{stem}-{n}{suffix}"
+    used.add(name)
+    return name
 
 
 def _column(name: str) -> str:
@@ -190,12 +205,27 @@ def write_database(records: list[dict], path, version: str = "1.7.0") -> None:
 
 
 def write_all(records: list[dict], out) -> dict[str, Path]:
-    """Every format into ``out``: results.csv, results.json, logs/*.log, benchmark.db."""
+    """Every format into ``out``: results.csv, results.json, logs/*.log, benchmark.db.
+
+    All are written to a staging folder first and then moved into place, so a failure leaves
+    the previous set whole (never a new CSV beside a stale database), and logs of scenes no
+    longer in ``records`` go.
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    write_csv(records, out / "results.csv")
-    write_json(records, out / "results.json")
-    write_ompl_log(records, out / "logs")
-    write_database(records, out / "benchmark.db")
+    stage = Path(tempfile.mkdtemp(prefix=".staging-", dir=out))
+    try:
+        write_csv(records, stage / "results.csv")
+        write_json(records, stage / "results.json")
+        write_ompl_log(records, stage / "logs")
+        write_database(records, stage / "benchmark.db")
+        for name in ("results.csv", "results.json", "benchmark.db"):
+            (stage / name).replace(out / name)
+        old = out / "logs"
+        if old.is_dir():
+            old.replace(stage / "old-logs")
+        (stage / "logs").replace(old)
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
     return {"csv": out / "results.csv", "json": out / "results.json", "logs": out / "logs",
             "db": out / "benchmark.db"}

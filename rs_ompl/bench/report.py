@@ -10,11 +10,12 @@ from pathlib import Path
 
 import numpy as np
 
+from ..jsonsafe import json_safe
+from ..viz import subplots
 from .tables import (
     LENGTH_TOLERANCE,
     cost_at,
     family_rows,
-    json_safe,
     load_records,
     markdown,
     missed_targets,
@@ -27,17 +28,10 @@ COLOURS = {"geometric": "tab:blue", "ompl": "tab:orange"}
 LABELS = {"geometric": "rs_ompl (ours)", "ompl": "OMPL ReedsSheppStateSpace"}
 
 
-def _plt():
-    from ..viz import _pyplot
-
-    return _pyplot()
-
-
 def plot_success(rows: list[dict], path) -> None:
-    plt = _plt()
     labels = sorted({(r["scene"], r["planner"]) for r in rows})
     x = np.arange(len(labels))
-    fig, ax = plt.subplots(figsize=(max(6, 0.6 * len(labels)), 4))
+    fig, ax = subplots(figsize=(max(6, 0.6 * len(labels)), 4))
     for i, space in enumerate(("geometric", "ompl")):
         rate = [next((100.0 * r["solved"] / r["runs"] for r in rows
                       if (r["scene"], r["planner"], r["space"]) == (*lab, space)), 0.0)
@@ -49,11 +43,9 @@ def plot_success(rows: list[dict], path) -> None:
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
-    plt.close(fig)
 
 
 def plot_cost_curves(records: list[dict], path) -> None:
-    plt = _plt()
     groups = defaultdict(list)
     for r in records:
         if r.get("progress"):
@@ -63,7 +55,7 @@ def plot_cost_curves(records: list[dict], path) -> None:
         return
     cols = min(3, len(keys))
     rows_n = math.ceil(len(keys) / cols)
-    fig, axes = plt.subplots(rows_n, cols, figsize=(5 * cols, 3.4 * rows_n), squeeze=False)
+    fig, axes = subplots(rows_n, cols, figsize=(5 * cols, 3.4 * rows_n), squeeze=False)
     for ax, key in zip(axes.flat, keys, strict=False):
         limit = max(r["time_limit"] for r in groups[key])
         ts = np.linspace(0, limit, 60)
@@ -89,13 +81,11 @@ def plot_cost_curves(records: list[dict], path) -> None:
         ax.axis("off")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
-    plt.close(fig)
 
 
 def plot_first_solution(records: list[dict], path) -> None:
-    plt = _plt()
     keys = sorted({(scene_name(r), r["planner"]) for r in records})
-    fig, ax = plt.subplots(figsize=(max(6, 0.7 * len(keys)), 4))
+    fig, ax = subplots(figsize=(max(6, 0.7 * len(keys)), 4))
     for i, space in enumerate(("geometric", "ompl")):
         data = [[r["first_solution_time"] for r in records
                  if (scene_name(r), r["planner"]) == k and r["space"] == space
@@ -112,15 +102,13 @@ def plot_first_solution(records: list[dict], path) -> None:
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
-    plt.close(fig)
 
 
 def plot_solver_speed(data: dict, path) -> None:
     """Bars of ``benchmarks/solver_speed.py`` output (its JSON, loaded): time per query."""
-    plt = _plt()
     names = list(data["seconds_per_query"])
     values = [data["seconds_per_query"][n] * 1e6 for n in names]
-    fig, ax = plt.subplots(figsize=(8, 0.45 * len(names) + 1.2))
+    fig, ax = subplots(figsize=(8, 0.45 * len(names) + 1.2))
     ax.barh(range(len(names)), values, color=["tab:orange" if "ompl" in n else "tab:blue"
                                               for n in names])
     ax.set_yticks(range(len(names)), names, fontsize=7)
@@ -128,7 +116,6 @@ def plot_solver_speed(data: dict, path) -> None:
     ax.set_xlabel("microseconds per query (log scale)")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
-    plt.close(fig)
 
 
 def solver_speed_markdown(data: dict) -> str:

@@ -2,18 +2,40 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
+import os
+import re
+import signal
 import subprocess
 import sys
+import threading
 from dataclasses import asdict, dataclass
+from pathlib import Path
 
 PROGRESS_INTERVAL = 0.1  # seconds between anytime-curve samples
 
 
+def safe_name(text: str, limit: int = 80) -> str:
+    """``text`` as a file name: letters, digits, ``.``, ``_`` and ``-`` only, no leading dot
+    (no folders, no ``..``, no hidden files), at most ``limit`` characters."""
+    name = re.sub(r"[^A-Za-z0-9._-]+", "_", str(text)).strip("._-")[:limit]
+    return name or "scene"
+
+
+def scene_id(path) -> str:
+    """The identity of a scene file in run keys: its file name and a hash of its content, so
+    two files of the same name in different folders stay apart and one file given twice (or
+    a copy) is one scene."""
+    digest = hashlib.sha256(Path(path).read_bytes()).hexdigest()[:10]
+    return f"{safe_name(Path(path).stem)}-{digest}"
+
+
 @dataclass(frozen=True)
 class RunSpec:
-    """What to run: a scene file, planner, space, seed (>= 1) and time budget (seconds)."""
+    """What to run: a scene file, planner, space, seed (>= 1) and time budget (seconds);
+    ``scene_id`` (see :func:`scene_id`) names the scene in the run's key."""
 
     scene: str
     planner: str
@@ -21,6 +43,7 @@ class RunSpec:
     seed: int
     time_limit: float
     resolution: float = 0.1
+    scene_id: str = ""
 
     @property
     def scene_stem(self) -> str:
@@ -30,8 +53,9 @@ class RunSpec:
     @property
     def key(self) -> str:
         """A file-name-safe identity of the run (used to resume sweeps)."""
-        return (f"{self.scene_stem}__{self.planner}__{self.space}"
-                f"__t{self.time_limit:g}__s{self.seed}")
+        scene = self.scene_id or safe_name(self.scene_stem)
+        return safe_name(f"{scene}__{self.planner}__{self.space}__t{self.time_limit:g}"
+                         f"__s{self.seed}", limit=200)
 
 
 def execute(spec: RunSpec) -> dict:
@@ -58,19 +82,122 @@ def execute(spec: RunSpec) -> dict:
     }
 
 
-def execute_in_subprocess(spec: RunSpec) -> dict:
+def error_record(spec: RunSpec, error: str) -> dict:
+    """The record of a run that crashed or failed: unsolved, with ``error`` set."""
+    return {**asdict(spec), "key": spec.key, "scene_name": spec.scene_stem, "solved": False,
+            "exact": False, "error": error, "length": None, "time": None, "progress": []}
+
+
+class Cancelled(Exception):
+    """The sweep was stopped (Ctrl-C) while this run was queued or running."""
+
+
+class Workers:
+    """The worker processes of a sweep, so that a stop kills every one at once.
+
+    Each worker runs in its own session (process group): a Ctrl-C in the terminal reaches only
+    the sweep, which then kills the groups; nothing is left running.
+    """
+
+    def __init__(self):
+        self._lock = threading.Lock()
+        self._running: set[subprocess.Popen] = set()
+        self.stopped = False
+
+    def start(self, args: list[str]) -> subprocess.Popen:
+        with self._lock:
+            if self.stopped:
+                raise Cancelled()
+            proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                    text=True, start_new_session=True)
+            self._running.add(proc)
+            return proc
+
+    def done(self, proc: subprocess.Popen) -> None:
+        with self._lock:
+            self._running.discard(proc)
+
+    def stop(self) -> None:
+        """Refuse new workers and kill the running ones (their whole process groups)."""
+        with self._lock:
+            self.stopped = True
+            running = list(self._running)
+        for proc in running:
+            kill_group(proc)
+
+
+def kill_group(proc: subprocess.Popen) -> None:
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
+def execute_in_subprocess(spec: RunSpec, workers: Workers | None = None) -> dict:
     """Run ``spec`` in a fresh interpreter (OMPL seeds once per process) and return its record.
 
-    A crash or error of the run becomes a record with ``error`` set, not an exception.
+    A crash, a timeout or unreadable output becomes a record with ``error`` set; a run killed
+    because the sweep stopped raises :class:`Cancelled` (it is not a result).
     """
-    payload = json.dumps(asdict(spec))
-    proc = subprocess.run([sys.executable, "-m", "rs_ompl.bench.worker", payload],
-                          capture_output=True, text=True,
-                          timeout=max(60.0, 5 * spec.time_limit + 60.0))
-    lines = proc.stdout.strip().splitlines()
+    workers = workers or Workers()
+    args = [sys.executable, "-m", "rs_ompl.bench.worker", json.dumps(asdict(spec))]
+    proc = workers.start(args)
+    try:
+        out, err = proc.communicate(timeout=max(60.0, 5 * spec.time_limit + 60.0))
+    except subprocess.TimeoutExpired:
+        kill_group(proc)
+        proc.communicate()
+        return error_record(spec, f"timed out after {5 * spec.time_limit + 60.0:g} s")
+    finally:
+        workers.done(proc)
+    if workers.stopped and proc.returncode < 0:
+        raise Cancelled()
+    lines = out.strip().splitlines()
     if proc.returncode != 0 or not lines:
-        tail = (proc.stderr.strip().splitlines() or [f"exit status {proc.returncode}"])[-1]
-        return {**asdict(spec), "key": spec.key, "scene_name": spec.scene_stem,
-                "solved": False, "exact": False, "error": tail, "length": None,
-                "time": math.nan, "progress": []}
-    return json.loads(lines[-1])
+        return error_record(spec, (err.strip().splitlines()
+                                   or [f"exit status {proc.returncode}"])[-1])
+    try:
+        record = json.loads(lines[-1])
+    except json.JSONDecodeError:
+        return error_record(spec, f"unreadable worker output: {lines[-1][:200]!r}")
+    return record if isinstance(record, dict) else error_record(spec, "worker output not a "
+                                                                     "record")
+
+
+def _is_number(value, optional: bool = True) -> bool:
+    if value is None:
+        return optional
+    return not isinstance(value, bool) and isinstance(value, (int, float))
+
+
+RECORD_FIELDS = {"key": str, "scene": str, "planner": str, "space": str}
+NUMERIC_FIELDS = ("length", "time", "first_solution_time", "cusps", "vertices", "iterations",
+                  "distance_calls", "interpolate_calls", "collision_checks", "validity_checks",
+                  "peak_memory_mb")
+
+
+def record_problem(record) -> str | None:
+    """Why ``record`` is not a usable run record, or None. Checks what the tables, logs and
+    database read: the identity fields, the seed, time limit and solved flag, the numbers and
+    the anytime curve."""
+    if not isinstance(record, dict):
+        return f"not an object but {type(record).__name__}"
+    for name, kind in RECORD_FIELDS.items():
+        if not isinstance(record.get(name), kind):
+            return f"{name!r} missing or not a {kind.__name__}"
+    if not (isinstance(record.get("seed"), int) and not isinstance(record["seed"], bool)):
+        return "'seed' missing or not an integer"
+    if not _is_number(record.get("time_limit"), optional=False) or \
+            not math.isfinite(record["time_limit"]):
+        return "'time_limit' missing or not a finite number"
+    if not isinstance(record.get("solved"), bool):
+        return "'solved' missing or not true/false"
+    for name in NUMERIC_FIELDS:
+        if not _is_number(record.get(name)):
+            return f"{name!r} is not a number"
+    progress = record.get("progress", [])
+    if not isinstance(progress, list) or not all(
+            isinstance(p, list) and len(p) == 3 and _is_number(p[0], optional=False)
+            and _is_number(p[1]) and _is_number(p[2]) for p in progress):
+        return "'progress' is not a list of [time, cost, iterations]"
+    return None

@@ -1,10 +1,12 @@
 """Sweeps: scenes x planners x spaces x seeds, one process per run, resumable, parallel.
 
-Each finished run is written at once to ``OUT/runs/KEY.json``; a sweep started again over the
-same ``OUT`` skips the runs already there, so an interrupted sweep loses nothing that finished.
-Runs go to ``jobs`` local processes, or to a Dask distributed cluster given its scheduler
-address (``tcp://HOST:PORT``), where every worker needs rs_ompl and the scene files at the
-same paths.
+Each finished run is written at once to ``OUT/runs/KEY.json`` (by the thread that ran it, so
+an interrupted sweep loses nothing that finished); a sweep started again over the same ``OUT``
+skips the runs already there. A record file that is not a valid run record is named, moved to
+``OUT/runs/rejected/`` and its run done again. Ctrl-C stops the sweep at once: queued runs are
+cancelled and running workers (each in its own process group) are killed. Runs go to ``jobs``
+local processes, or to a Dask distributed cluster given its scheduler address
+(``tcp://HOST:PORT``), where every worker needs rs_ompl and the scene files at the same paths.
 """
 
 from __future__ import annotations
@@ -16,26 +18,53 @@ import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
-from .runs import RunSpec, execute_in_subprocess
+from .runs import Cancelled, RunSpec, Workers, execute_in_subprocess, record_problem, scene_id
+from .tables import label_scenes
+
+SCHEDULER_TIMEOUT = 5.0  # seconds to reach a Dask scheduler before giving up
 
 
 def make_specs(scenes, planners, spaces, seeds: int, time_limit: float,
                resolution: float = 0.1) -> list[RunSpec]:
-    """The full product, seeds numbered 1..``seeds`` (the same seeds for every space)."""
-    return [RunSpec(str(scene), planner, space, seed, float(time_limit), resolution)
-            for scene, planner, space, seed in itertools.product(
-                scenes, planners, spaces, range(1, seeds + 1))]
+    """The full product, seeds numbered 1..``seeds`` (the same seeds for every space); a scene
+    given twice (same content) is run once."""
+    ids = {str(scene): scene_id(scene) for scene in scenes}
+    specs = [RunSpec(str(scene), planner, space, seed, float(time_limit), resolution,
+                     ids[str(scene)])
+             for scene, planner, space, seed in itertools.product(
+                 scenes, planners, spaces, range(1, seeds + 1))]
+    unique: dict[str, RunSpec] = {}
+    for spec in specs:
+        unique.setdefault(spec.key, spec)
+    return list(unique.values())
 
 
-def finished(out: Path) -> dict[str, dict]:
-    """Records already written under ``out/runs``, by run key."""
+def finished(out: Path, set_aside: bool = True, warn=print) -> dict[str, dict]:
+    """Valid records already written under ``out/runs``, by run key.
+
+    A file that is not a valid record (half-written, not an object, no key, bad types, a key
+    that is not its name) is reported through ``warn`` and, with ``set_aside``, moved to
+    ``out/runs/rejected/`` so that its run is done again.
+    """
     records = {}
     for f in sorted((Path(out) / "runs").glob("*.json")):
         try:
             rec = json.loads(f.read_text())
-        except json.JSONDecodeError:
-            continue  # a half-written file from a killed sweep: run it again
-        records[rec["key"]] = rec
+            problem = record_problem(rec)
+        except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+            rec, problem = None, f"not valid JSON ({exc})"
+        if problem is None and rec["key"] != f.stem:
+            problem = f"its key {rec['key']!r} is not its file name"
+        if problem is None:
+            records[rec["key"]] = rec
+            continue
+        if set_aside:
+            rejected = f.parent / "rejected"
+            rejected.mkdir(exist_ok=True)
+            f.replace(rejected / f.name)
+            warn(f"{f}: {problem}; moved to {rejected}/, its run is done again")
+        else:
+            warn(f"{f}: {problem}; skipped")
     return records
 
 
@@ -67,33 +96,73 @@ class Progress:
         self.stream.write("\n")
 
 
+def _run_local(todo: list[RunSpec], out: Path, jobs: int, collect) -> None:
+    """Run ``todo`` on ``jobs`` threads, each driving one worker process; every record is
+    saved by its thread as soon as it exists. On any exception (Ctrl-C) the queue is
+    cancelled and the running workers are killed before it propagates."""
+    workers = Workers()
+
+    def job(spec: RunSpec) -> dict | None:
+        try:
+            record = execute_in_subprocess(spec, workers)
+        except Cancelled:
+            return None
+        _save(out, record)
+        return record
+
+    pool = ThreadPoolExecutor(max_workers=max(1, jobs))
+    try:
+        for fut in as_completed([pool.submit(job, s) for s in todo]):
+            record = fut.result()
+            if record is not None:
+                collect(record)
+    except BaseException:
+        workers.stop()
+        pool.shutdown(wait=True, cancel_futures=True)  # threads end once their worker is dead
+        raise
+    pool.shutdown(wait=True)
+
+
+def _run_dask(todo: list[RunSpec], out: Path, scheduler: str, collect) -> None:
+    from dask.distributed import Client
+    from dask.distributed import as_completed as dask_completed
+
+    try:
+        client = Client(scheduler, timeout=SCHEDULER_TIMEOUT)
+    except (OSError, TimeoutError, ValueError, TypeError) as exc:
+        raise ValueError(f"--scheduler {scheduler}: cannot connect within "
+                         f"{SCHEDULER_TIMEOUT:g} s ({type(exc).__name__}: {exc})") from None
+    with client:
+        futures = client.map(execute_in_subprocess, todo, pure=False)
+        try:
+            for fut in dask_completed(futures):
+                record = fut.result()
+                _save(out, record)
+                collect(record)
+        except BaseException:
+            client.cancel(futures)
+            raise
+
+
 def run_sweep(specs: list[RunSpec], out, jobs: int = 1, scheduler: str | None = None,
               progress: bool = True) -> list[dict]:
     """Run every spec not yet finished under ``out``; return all records of ``specs``."""
     out = Path(out)
-    done = finished(out)
+    done = finished(out, warn=lambda text: print(text, file=sys.stderr))
     todo = [s for s in specs if s.key not in done]
     bar = Progress(len(todo)) if progress and todo else None
 
-    def collect(completed) -> None:
-        for fut in completed:
-            record = fut.result()
-            _save(out, record)
-            done[record["key"]] = record
-            if bar:
-                bar.step(record["key"])
+    def collect(record: dict) -> None:
+        done[record["key"]] = record
+        if bar:
+            bar.step(record["key"])
 
     try:
         if scheduler:
-            from dask.distributed import Client
-            from dask.distributed import as_completed as dask_completed
-
-            with Client(scheduler) as client:
-                collect(dask_completed(client.map(execute_in_subprocess, todo, pure=False)))
+            _run_dask(todo, out, scheduler, collect)
         else:
-            with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-                collect(as_completed([pool.submit(execute_in_subprocess, s) for s in todo]))
+            _run_local(todo, out, jobs, collect)
     finally:
         if bar:
             bar.close()
-    return [done[s.key] for s in specs if s.key in done]
+    return label_scenes([done[s.key] for s in specs if s.key in done])

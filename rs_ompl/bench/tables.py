@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import math
 import statistics
+import sys
 from collections import defaultdict
 from pathlib import Path
 
@@ -19,14 +20,49 @@ LENGTH_TOLERANCE = 0.01  # quality target: our median length at most 1 % above O
 BOOTSTRAP = 2000  # resamples for the interval of a ratio of medians (seeded: reproducible)
 
 
-def load_records(results) -> list[dict]:
-    """Records from a sweep folder (its ``runs/``) or a ``results.json`` file."""
+def load_records(results, warn=None) -> list[dict]:
+    """Valid records from a sweep folder (its ``runs/``) or a ``results.json`` file; invalid
+    ones are named through ``warn`` and skipped. ``ValueError`` naming RESULTS when there is
+    nothing to read."""
+    from .runs import record_problem
+    from .sweep import finished
+
+    warn = warn or _stderr
     results = Path(results)
     if results.is_dir():
-        from .sweep import finished
+        records = list(finished(results, set_aside=False, warn=warn).values())
+    else:
+        try:
+            data = json.loads(results.read_text())
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+            raise ValueError(f"RESULTS {results}: cannot read run records: {exc}") from None
+        if not isinstance(data, list):
+            raise ValueError(f"RESULTS {results}: not a list of run records but a "
+                             f"{type(data).__name__}")
+        records = []
+        for i, rec in enumerate(data):
+            problem = record_problem(rec)
+            if problem:
+                warn(f"{results}: record {i}: {problem}; skipped")
+            else:
+                records.append(rec)
+    if not records:
+        raise ValueError(f"RESULTS {results}: no valid run records")
+    return label_scenes(records)
 
-        return list(finished(results).values())
-    return json.loads(results.read_text())
+
+def _stderr(text: str) -> None:
+    print(text, file=sys.stderr)
+
+
+def label_scenes(records: list[dict]) -> list[dict]:
+    """Records whose ``scene_name`` is unique per scene: when different scene files share a
+    name, each name gets its scene id (file name and content hash) appended."""
+    ids = defaultdict(set)
+    for r in records:
+        ids[scene_name(r)].add(r.get("scene_id") or r["scene"])
+    return [{**r, "scene_name": f"{scene_name(r)} ({r.get('scene_id') or r['scene']})"}
+            if len(ids[scene_name(r)]) > 1 else r for r in records]
 
 
 def median(values) -> float:
@@ -206,17 +242,6 @@ def missed_targets(rows: list[dict]) -> list[str]:
         if r["success_met"] == "no":
             out.append(f"{where}: solved {r['solved_ours']} against OMPL's {r['solved_ompl']}")
     return out
-
-
-def json_safe(value):
-    """``value`` with NaN and infinities replaced by None (strict JSON has neither)."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, (list, tuple)):
-        return [json_safe(v) for v in value]
-    if isinstance(value, dict):
-        return {k: json_safe(v) for k, v in value.items()}
-    return value
 
 
 def _fmt(v) -> str:

@@ -5,13 +5,13 @@ from __future__ import annotations
 import json
 import sys
 
+from ..jsonsafe import dumps
 from .runs import RunSpec, execute
-from .tables import json_safe
 
 
 def main() -> None:
     spec = RunSpec(**json.loads(sys.argv[1]))
-    print(json.dumps(json_safe(execute(spec))), flush=True)
+    print(dumps(execute(spec)), flush=True)
 
 
 if __name__ == "__main__":

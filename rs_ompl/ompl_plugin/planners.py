@@ -13,3 +13,6 @@ PLANNERS = {
 # Default motion-check resolution: the largest distance (metres) any point of the vehicle body
 # moves between two checked footprints.
 RESOLUTION = 0.1
+# OMPL's RNG seed is a 64-bit unsigned integer in the 1.7.0 wheels; seeds are positive (OMPL
+# turns 0 into 1).
+MAX_SEED = 2**64 - 1

@@ -1,0 +1,90 @@
+"""Argument types and output checks shared by ``rs-ompl`` and ``rs-ompl bench``.
+
+Each type raises ``argparse.ArgumentTypeError``, so argparse prints
+``rs-ompl ...: error: argument --time: ...`` and exits with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import re
+from collections.abc import Callable
+from pathlib import Path
+
+from .ompl_plugin.planners import MAX_SEED
+
+# Negative numbers such as -1e-3 that argparse would take for options (it recognises only
+# plain forms like -1 and -0.5); see :func:`protect_negative_numbers`.
+_NEGATIVE = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$",
+                       re.IGNORECASE)
+
+
+def protect_negative_numbers(argv: list[str]) -> list[str]:
+    """``argv`` with a leading space before negative numbers: argparse then treats them as
+    values (a token that does not start with ``-`` is never an option), and ``float`` and
+    ``int`` ignore the space."""
+    return [" " + a if _NEGATIVE.match(a) else a for a in argv]
+
+
+def positive_float(text: str) -> float:
+    """A finite number > 0 (seconds, metres)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text.strip()!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text.strip()}")
+    return value
+
+
+def int_range(low: int, high: int) -> Callable[[str], int]:
+    """An integer type in ``[low, high]``."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not an integer: {text.strip()!r}") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"must be in [{low}, {high}], got {value}")
+        return value
+
+    parse.__name__ = "integer"
+    return parse
+
+
+seed = int_range(1, MAX_SEED)
+
+
+def check_output_file(option: str, value: str | None) -> None:
+    """Refuse, before any work, an output file that cannot be written: a folder, a missing or
+    read-only folder. Errors only found when writing (a full disk) go through
+    :func:`write_output`."""
+    if value is None:
+        return
+    path = Path(value)
+    if path.is_dir():
+        raise ValueError(f"{option} {value}: is a folder; give a file name")
+    folder = path.parent
+    if not folder.is_dir():
+        raise ValueError(f"{option} {value}: folder {str(folder)!r} does not exist")
+    if not os.access(path if path.exists() else folder, os.W_OK):
+        raise ValueError(f"{option} {value}: not writable")
+
+
+def write_output(option: str, value: str, write: Callable[[str], None]) -> None:
+    """``write(value)``, with an OS error turned into a ``ValueError`` naming the option."""
+    try:
+        write(value)
+    except OSError as exc:
+        raise ValueError(f"{option} {value}: cannot write: {exc.strerror or exc}") from None
+
+
+class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """``--help`` shows each option's default, except the empty ones (None, off)."""
+
+    def _get_help_string(self, action):
+        if action.default is None or action.default is False:
+            return action.help
+        return super()._get_help_string(action)
