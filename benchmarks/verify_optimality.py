@@ -1,18 +1,34 @@
-"""Check the geometric solver against the exhaustive 48-word reference on many random pairs.
+"""Check the geometric solver against independent yardsticks, one row per input set.
 
-    python benchmarks/verify_optimality.py [--pairs 1000000] [--seed 0] [--json out.json]
+    python benchmarks/verify_optimality.py [--pairs 1000000] [--mp-pairs 10000] [--seed 0]
+                                           [--out verify-results]
 
-Prints the maximum absolute and relative length error, how many pairs disagree beyond
-1e-9 * max(1, length), the maximum end-pose error of the solver's paths on a subsample, and
-how often each optimal word (our steering notation) occurred.
+Sets (each ``--pairs`` pairs unless noted):
+
+* ``random``: positions in [-s, s]^2 radii for five scales s, radius 0.5-3, any headings;
+  against the float64 exhaustive 48-word reference and OMPL's ``ReedsSheppStateSpace``.
+* ``near-duplicate``: goals 1e-12..1e-2 radii from random starts up to 1e6 m, with rounding
+  noise (``tests/helpers.near_duplicate_pairs``); against OMPL, and a sample of ``--mp-pairs``
+  against the exhaustive reference in 40-digit arithmetic.
+* ``far``: starts up to 1e6 m with goals 1e3..1e6 radii away; float reference and OMPL.
+* ``ties``: ``tests/helpers.tie_pairs`` (lateral shifts, heading flips, kappa = 0):
+  ``path(b, a)`` must be exactly ``path(a, b)`` reversed; 40-digit reference.
+
+Per set: pairs; disagreements with OMPL beyond 1e-9 relative, split into ours shorter and
+ours longer; max length error against the reference (float64, or 40 digits where stated);
+loops (ours longer than OMPL by more than 1e-6 radii); max end error of our paths by an
+independent chord integrator, relative to max(turning radius, distance of the poses); the
+worst end error of the pairs where ours is shorter than OMPL. Writes ``OUT/verify.json``;
+``--out benchmarks/results`` refreshes the committed figures.
 """
 
 from __future__ import annotations
 
 import argparse
-import collections
 import json
 import math
+import os
+import sys
 import time
 
 import numpy as np
@@ -20,70 +36,136 @@ import numpy as np
 import rs_ompl
 from rs_ompl.rs import exhaustive
 
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
+from helpers import near_duplicate_pairs, ompl_distances, tie_pairs  # noqa: E402
+
+
+def chord_end_error(path) -> float:
+    """End error of a path (metres) by chords along mean headings, independent of
+    ``Path.advance``/``sample``; relative to max(turning radius, distance of the poses).
+
+    Integrated from the start translated to the origin (the goal's offset from a nearby start
+    is exact in float64), so far-away frames add no rounding of their own.
+    """
+    x, y, h = 0.0, 0.0, path.start[2]
+    r = path.turning_radius
+    for seg in path.segments:
+        ds = seg.length * seg.gear
+        k = {"L": 1, "S": 0, "R": -1}[seg.steer]
+        turn = k * ds / r
+        chord = ds if k == 0 else 2.0 * r * math.sin(0.5 * turn) * k
+        x += chord * math.cos(h + 0.5 * turn)
+        y += chord * math.sin(h + 0.5 * turn)
+        h += turn
+    gx, gy, gh = path.goal[0] - path.start[0], path.goal[1] - path.start[1], path.goal[2]
+    err = max(math.hypot(x - gx, y - gy), r * abs(math.remainder(h - gh, 2 * math.pi)))
+    return err / max(r, math.hypot(gx, gy))
+
+
+def random_set(rng, n, radius, scale):
+    def poses():
+        return np.column_stack([rng.uniform(-scale, scale, (n, 2)) * radius,
+                                rng.uniform(-math.pi, math.pi, n)])
+    return poses(), poses()
+
+
+def far_set(rng, n, radius):
+    starts = np.column_stack([rng.uniform(-1e6, 1e6, (n, 2)), rng.uniform(-math.pi, math.pi, n)])
+    d = radius * np.exp(rng.uniform(math.log(1e3), math.log(1e6), n))
+    ang = rng.uniform(-math.pi, math.pi, n)
+    goals = np.column_stack([starts[:, 0] + d * np.cos(ang), starts[:, 1] + d * np.sin(ang),
+                             rng.uniform(-math.pi, math.pi, n)])
+    return starts, goals
+
+
+def compare(starts, goals, radius, reference_digits=None, mp_sample=0, rng=None):
+    """The row of one chunk (see the module docstring)."""
+    ours = rs_ompl.distances(starts, goals, radius)
+    theirs = ompl_distances(starts, goals, radius)
+    rel = (ours - theirs) / np.maximum(theirs, 1e-300)
+    row = {"pairs": len(ours), "ompl_disagree_shorter": int((rel < -1e-9).sum()),
+           "ompl_disagree_longer": int((rel > 1e-9).sum()),
+           "loops": int((ours - theirs > 1e-6 * radius).sum())}
+    if reference_digits is None:
+        ref = exhaustive.lengths(starts, goals, radius)
+        row["max_ref_error"] = float((np.abs(ours - ref) / np.maximum(1.0, ref / radius)).max())
+    idx = np.arange(len(ours))
+    if mp_sample:
+        idx = rng.choice(len(ours), min(mp_sample, len(ours)), replace=False)
+        ref = exhaustive.lengths(starts[idx], goals[idx], radius, digits=40)
+        row["max_mp_error_radii"] = float((np.abs(ours[idx] - ref) / radius).max())
+        row["max_ompl_mp_error_radii"] = float((np.abs(theirs[idx] - ref) / radius).max())
+        row["mp_pairs"] = len(idx)
+    ends = [chord_end_error(rs_ompl.shortest_path(a, b, radius))
+            for a, b in zip(starts, goals, strict=True)]
+    shorter = rel < -1e-9
+    row["max_end_error"] = float(max(ends))
+    row["max_end_error_where_shorter"] = float(max(np.array(ends)[shorter], default=0.0))
+    return row
+
+
+def merge(rows):
+    out = {}
+    for row in rows:
+        for k, v in row.items():
+            out[k] = out.get(k, 0) + v if k in ("pairs", "mp_pairs") or k.startswith(
+                ("ompl_", "loops")) else max(out.get(k, 0.0), v)
+    return out
+
+
+def tie_row():
+    cases = tie_pairs()
+    reversed_ok = sum(rs_ompl.shortest_path(b, a, r).segments
+                      == rs_ompl.shortest_path(a, b, r).reversed().segments for a, b, r in cases)
+    errs = []
+    for a, b, r in cases:
+        ref = exhaustive.lengths(np.array([a]), np.array([b]), r, digits=40)[0]
+        errs.append(abs(rs_ompl.distance(a, b, r) - ref) / r)
+    ends = [chord_end_error(rs_ompl.shortest_path(a, b, r)) for a, b, r in cases]
+    return {"pairs": len(cases), "reverse_exact": reversed_ok, "max_mp_error_radii": max(errs),
+            "max_end_error": max(ends)}
+
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--pairs", type=int, default=1_000_000)
+    ap.add_argument("--pairs", type=int, default=1_000_000, help="pairs per set (default 10^6)")
+    ap.add_argument("--mp-pairs", type=int, default=10_000,
+                    help="near-duplicate pairs checked in 40 digits (about 10 ms each)")
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--chunk", type=int, default=100_000)
-    ap.add_argument("--json", default="benchmarks/results/verify_optimality.json")
+    ap.add_argument("--chunk", type=int, default=50_000)
+    ap.add_argument("--out", default="verify-results", help="output folder (verify.json)")
     args = ap.parse_args()
     rng = np.random.default_rng(args.seed)
-    words = collections.Counter()
-    max_abs = max_rel = 0.0
-    bad = 0
-    done = 0
     t0 = time.time()
-    scales = (0.1, 1.0, 4.0, 20.0, 1000.0)
-    while done < args.pairs:
-        n = min(args.chunk, args.pairs - done)
-        scale = scales[(done // args.chunk) % len(scales)]
-        radius = float(rng.uniform(0.5, 3.0))
-        goals = np.column_stack([rng.uniform(-scale, scale, (n, 2)) * radius,
-                                 rng.uniform(-math.pi, math.pi, n)])
-        starts = np.column_stack([rng.uniform(-scale, scale, (n, 2)) * radius,
-                                  rng.uniform(-math.pi, math.pi, n)])
-        ours = rs_ompl.distances(starts, goals, radius)
-        c, s = np.cos(starts[:, 2]), np.sin(starts[:, 2])
-        dx, dy = goals[:, 0] - starts[:, 0], goals[:, 1] - starts[:, 1]
-        local = np.column_stack([(c * dx + s * dy) / radius, (-s * dx + c * dy) / radius,
-                                 rs_ompl.rs.path.normalize_angles(goals[:, 2] - starts[:, 2])])
-        ref, word, _ = exhaustive.solve_unit(local)
-        ref = ref * radius
-        err = np.abs(ours - ref)
-        max_abs = max(max_abs, float(err.max()))
-        max_rel = max(max_rel, float((err / np.maximum(1.0, ref)).max()))
-        bad += int((err > 1e-9 * np.maximum(1.0, ref)).sum())
-        words.update(exhaustive.WORD_NAMES[w] for w in word)
-        done += n
-        print(f"\r{done}/{args.pairs} pairs, {time.time() - t0:.0f} s, disagreements {bad}",
-              end="", flush=True)
-    print()
-    # End-pose exactness of full paths on a subsample.
-    sub = 20_000
-    end_err = 0.0
-    for s, g in zip(starts[:sub], goals[:sub], strict=True):
-        p = rs_ompl.shortest_path(s, g, radius)
-        x, y, h = p.end
-        end_err = max(end_err, math.hypot(x - g[0], y - g[1]) / max(1.0, math.hypot(*g[:2])),
-                      abs(math.remainder(h - g[2], 2 * math.pi)))
-    print(f"pairs                 {done}")
-    print(f"max |ours - ref|      {max_abs:.3e} m")
-    print(f"max relative error    {max_rel:.3e}")
-    print(f"disagreements >1e-9   {bad}")
-    print(f"max end error ({sub}) {end_err:.3e}")
-    print("optimal words (steering notation):")
-    for w, k in words.most_common():
-        print(f"  {w:<22} {k:>8}  {100.0 * k / done:6.2f} %")
-    out = {"pairs": done, "seed": args.seed, "max_abs_error": max_abs,
-           "max_rel_error": max_rel, "disagreements": bad, "max_end_error": end_err,
-           "words": dict(words.most_common())}
-    import os
-
-    os.makedirs(os.path.dirname(args.json) or ".", exist_ok=True)
-    with open(args.json, "w") as fh:
-        json.dump(out, fh, indent=2)
-    print(f"wrote {args.json}")
+    result = {"seed": args.seed, "sets": {}}
+    chunks = max(1, math.ceil(args.pairs / args.chunk))
+    for name in ("random", "near-duplicate", "far"):
+        rows = []
+        for i in range(chunks):
+            n = min(args.chunk, args.pairs - i * args.chunk)
+            radius = float(rng.uniform(0.5, 3.0))
+            if name == "random":
+                s, g = random_set(rng, n, radius, (0.1, 1.0, 4.0, 20.0, 1000.0)[i % 5])
+                rows.append(compare(s, g, radius))
+            elif name == "near-duplicate":
+                s, g = near_duplicate_pairs(rng, n, radius, 1e6)
+                rows.append(compare(s, g, radius, reference_digits=40, rng=rng,
+                                    mp_sample=math.ceil(args.mp_pairs / chunks)))
+            else:
+                rows.append(compare(*far_set(rng, n, radius), radius))
+            print(f"\r{name}: {min((i + 1) * args.chunk, args.pairs)}/{args.pairs} pairs, "
+                  f"{time.time() - t0:.0f} s", end="", flush=True)
+        result["sets"][name] = merge(rows)
+        print()
+    result["sets"]["ties"] = tie_row()
+    for name, row in result["sets"].items():
+        print(f"{name:15s} " + ", ".join(f"{k} {v:.3g}" if isinstance(v, float) else f"{k} {v}"
+                                         for k, v in row.items()))
+    os.makedirs(args.out, exist_ok=True)
+    path = os.path.join(args.out, "verify.json")
+    with open(path, "w") as fh:
+        json.dump(result, fh, indent=2)
+    print(f"wrote {path}")
 
 
 if __name__ == "__main__":
