@@ -5,9 +5,11 @@ from .ompl_plugin.exit_cure import install as _install_exit_cure
 _install_exit_cure()  # first: any later ``from ompl import base`` is then exit-safe
 
 from .rs import (  # noqa: E402
+    Certificate,
     Path,
     Segment,
     SolveStats,
+    certify,
     distance,
     distances,
     normalize_angle,
@@ -40,6 +42,8 @@ def __getattr__(name: str):
 
 
 __all__ = [  # the math layer's names (rs_ompl.rs.__all__) and the lazy ones above
+    "Certificate",
+    "certify",
     "GeometricReedsSheppStateSpace",
     "Path",
     "PlanResult",

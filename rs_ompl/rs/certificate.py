@@ -1,0 +1,177 @@
+"""A certificate for a Reeds-Shepp path: the switching vector of Section II and the necessary
+conditions of the maximum principle that the paper's reasoning rests on.
+
+In the paper's notation (unit turning radius, time = arc length), ``u`` is the linear and ``v``
+the angular velocity (ours: ``u = gear``, ``v = gear * (+1 for L, -1 for R, 0 for S)``). Along
+an extremal there are constants ``theta0`` and ``psi_s`` with
+
+* ``phi(t) = sin(theta(t) - theta0)``, ``chi(t) = cos(theta(t) - theta0)``  (10), so the unit
+  vector ``omega = (chi, phi)`` turns with the heading;
+* ``psi(t) = psi_s - <(cos theta0, sin theta0), p(t) - p(0)>``, the integral of
+  ``psi' = -u chi`` (7), an affine function of the position;
+* ``u = -sign(phi)`` and ``v = -sign(psi)`` wherever they do not vanish  (5); on a straight
+  piece ``psi = 0`` and ``chi = 0``;
+* ``lambda0 = |phi| + |psi|`` constant  (6).
+
+When the angular velocity never changes sign and there is no straight piece, the path is
+taken in the case ``kappa = 0`` (``phi = 0``, ``psi`` constant, any ``u``): the paper treats the
+case "``psi`` never vanishes" the same way. :func:`certify` finds ``theta0`` and ``psi_s`` from
+the path's switches (a straight piece fixes ``theta0``, a cusp puts ``omega`` on the ``chi``
+axis, a change of ``v`` is a zero of ``psi``), samples the conditions along the path and says
+by how much each holds.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .path import STEER_SIGN, Path
+
+
+@dataclass(frozen=True)
+class Certificate:
+    """What :func:`certify` found. Violations are >= 0; 0 means the condition holds exactly.
+
+    ``u_violation``: the largest ``u * phi`` (eq. (5) wants ``u phi <= 0``); ``v_violation``:
+    the largest ``v * psi`` on arcs and ``|psi|``, ``|chi|`` on straight pieces;
+    ``h_violation``: the largest deviation of ``|phi| + |psi|`` from ``lambda0`` (eq. (6)).
+    ``s``: the sampled arc lengths (metres); ``omega``: ``(phi, chi, psi)`` there.
+    """
+
+    holds: bool
+    case: str
+    theta0: float | None
+    psi_s: float
+    lambda0: float
+    u_violation: float
+    v_violation: float
+    h_violation: float
+    tolerance: float
+    s: np.ndarray
+    omega: np.ndarray
+
+    @property
+    def start_vector(self) -> tuple[float, float, float]:
+        """``(phi_s, chi_s, psi_s)``, the start switching vector."""
+        return tuple(float(v) for v in self.omega[0])
+
+    @property
+    def final_vector(self) -> tuple[float, float, float]:
+        """``(phi_f, chi_f, psi_f)``, the final switching vector."""
+        return tuple(float(v) for v in self.omega[-1])
+
+
+def _controls(path: Path):
+    """Per segment of non-zero length: ``(u, v, length)`` at unit radius."""
+    r = path.turning_radius
+    return [(seg.gear, seg.gear * STEER_SIGN[seg.steer], seg.length / r)
+            for seg in path.segments if seg.length > 0.0]
+
+
+def _samples(path: Path, per_segment: int):
+    """Unit-radius samples: arc length, position relative to the start, heading, (u, v)."""
+    h = path.start[2]
+    x, y = 0.0, 0.0
+    rows = []
+    for u, v, length in _controls(path):
+        t = np.linspace(0.0, length, per_segment + 1)
+        if v == 0:
+            xs, ys, hs = x + u * t * math.cos(h), y + u * t * math.sin(h), np.full_like(t, h)
+        else:
+            hs = h + v * t
+            xs = x + (np.sin(hs) - math.sin(h)) * (u * v)
+            ys = y - (np.cos(hs) - math.cos(h)) * (u * v)
+        rows.append((t, xs, ys, hs, u, v))
+        x, y, h = float(xs[-1]), float(ys[-1]), float(hs[-1])
+    return rows
+
+
+def _switches(rows):
+    """Candidate ``theta0`` from the structure, and the points where ``psi`` must vanish."""
+    thetas, zeros = [], []
+    for i, (_, xs, ys, hs, u, v) in enumerate(rows):
+        if v == 0:  # straight: chi = 0 and phi = -u
+            thetas.append(hs[0] + u * math.pi / 2)
+            zeros.append((xs[0], ys[0]))
+        if i + 1 < len(rows):
+            u2, v2 = rows[i + 1][4], rows[i + 1][5]
+            if u2 != u:  # a cusp: omega on the chi axis
+                thetas += [hs[-1], hs[-1] + math.pi]
+            if v2 != v:  # v changes where psi vanishes
+                zeros.append((xs[-1], ys[-1]))
+    for (ax, ay), (bx, by) in zip(zeros, zeros[1:], strict=False):
+        if math.hypot(bx - ax, by - ay) > 1e-12:  # two zeros of an affine psi: n is normal
+            g = math.atan2(by - ay, bx - ax)
+            thetas += [g + math.pi / 2, g - math.pi / 2]
+    return thetas, zeros
+
+
+def _violations(rows, theta0, psi_s):
+    nx, ny = math.cos(theta0), math.sin(theta0)
+    u_v = v_v = 0.0
+    omega = []
+    for _, xs, ys, hs, u, v in rows:
+        phi, chi = np.sin(hs - theta0), np.cos(hs - theta0)
+        psi = psi_s - (nx * xs + ny * ys)
+        inner = slice(1, -1) if len(hs) > 2 else slice(None)
+        u_v = max(u_v, float((u * phi[inner]).max(initial=0.0)))
+        if v == 0:
+            v_v = max(v_v, float(np.abs(psi).max()), float(np.abs(chi).max()))
+        else:
+            v_v = max(v_v, float((v * psi[inner]).max(initial=0.0)))
+        omega.append(np.column_stack([phi, chi, psi]))
+    omega = np.concatenate(omega)
+    lam = abs(omega[0, 0]) + abs(omega[0, 2])
+    h_v = float(np.abs(np.abs(omega[:, 0]) + np.abs(omega[:, 2]) - lam).max())
+    return u_v, v_v, h_v, lam, omega
+
+
+def certify(path: Path, per_segment: int = 64, tolerance: float = 1e-9) -> Certificate:
+    """Check the maximum principle's necessary conditions (5)-(7), (10) along ``path``.
+
+    ``per_segment`` samples per segment; ``tolerance``: the largest violation still called
+    holding (unit turning radius). Returns a :class:`Certificate`.
+    """
+    rows = _samples(path, per_segment)
+    if not rows:  # goal = start: the empty path
+        return Certificate(True, "kappa = 0", None, 0.0, 0.0, 0.0, 0.0, 0.0, tolerance,
+                           np.zeros(1), np.zeros((1, 3)))
+    vs = {v for *_, v in rows}
+    if 0 not in vs and len(vs) == 1:  # v never changes: kappa = 0, psi constant
+        v = vs.pop()
+        n = sum(len(r[0]) for r in rows)
+        omega = np.column_stack([np.zeros(n), np.zeros(n), np.full(n, -float(v))])
+        return Certificate(True, "kappa = 0", None, -float(v), 1.0, 0.0, 0.0, 0.0, tolerance,
+                           _arc_lengths(rows, path), omega)
+    thetas, zeros = _switches(rows)
+    best = _best(rows, thetas, zeros)
+    if best is None or best[0] > tolerance:  # the switches leave theta0 free: search it
+        grid = _best(rows, list(np.linspace(-math.pi, math.pi, 721)), zeros)
+        best = grid if best is None or grid[0] < best[0] else best
+    worst, theta0, psi_s, u_v, v_v, h_v, lam, omega = best
+    return Certificate(worst <= tolerance, "kappa > 0", theta0, psi_s, lam, u_v, v_v, h_v,
+                       tolerance, _arc_lengths(rows, path), omega)
+
+
+def _best(rows, thetas, zeros):
+    """The ``theta0`` of ``thetas`` with the smallest worst violation, and what it gives."""
+    best = None
+    for theta0 in thetas:
+        nx, ny = math.cos(theta0), math.sin(theta0)
+        psi_s = nx * zeros[0][0] + ny * zeros[0][1] if zeros else 0.0
+        u_v, v_v, h_v, lam, omega = _violations(rows, theta0, psi_s)
+        worst = max(u_v, v_v, h_v)
+        if best is None or worst < best[0]:
+            best = (worst, math.remainder(theta0, 2 * math.pi), psi_s, u_v, v_v, h_v, lam, omega)
+    return best
+
+
+def _arc_lengths(rows, path: Path) -> np.ndarray:
+    out, base = [], 0.0
+    for t, *_ in rows:
+        out.append(base + t * path.turning_radius)
+        base += float(t[-1]) * path.turning_radius
+    return np.concatenate(out)

@@ -1,0 +1,80 @@
+"""The maximum-principle certificate: optimal paths pass, non-extremal ones are rejected."""
+
+import math
+
+import numpy as np
+import pytest
+from helpers import random_pairs
+
+import rs_ompl
+from rs_ompl.rs.exhaustive import WORDS
+from rs_ompl.rs.path import Path, Segment
+
+
+def _path(segments, radius=1.0):
+    """A path from the origin along ``segments`` ((steer, gear, length) triples)."""
+    segs = tuple(Segment(*s) for s in segments)
+    probe = Path((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), radius, segs)
+    return Path((0.0, 0.0, 0.0), probe.end, radius, segs)
+
+
+def test_example_1_switching_vectors():
+    # The paper's Example 1, in Q1-: (4, 3, -1), L+ S+ R+pi/2 R- in its notation.
+    cert = rs_ompl.certify(rs_ompl.shortest_path((0, 0, 0), (4, 3, -1)))
+    assert cert.holds and cert.case == "kappa > 0"
+    assert cert.theta0 == pytest.approx(2.4285, abs=5e-5)
+    assert cert.psi_s == pytest.approx(-0.34582, abs=5e-6)
+    for got, printed in zip(cert.start_vector, (-0.6542, -0.7563, -0.3458), strict=True):
+        assert got == pytest.approx(printed, abs=5e-5)
+    for got, printed in zip(cert.final_vector, (0.2830, -0.9591, 0.71701), strict=True):
+        assert got == pytest.approx(printed, abs=5e-5)
+
+
+def test_random_optimal_paths_are_extremals():
+    rng = np.random.default_rng(21)
+    for radius, scale in ((1.0, 0.5), (1.3, 4.0), (2.0, 30.0)):
+        starts, goals = random_pairs(rng, 600, scale * radius)
+        for a, b in zip(starts, goals, strict=True):
+            cert = rs_ompl.certify(rs_ompl.shortest_path(a, b, radius))
+            assert cert.holds, (a, b, cert.u_violation, cert.v_violation, cert.h_violation)
+
+
+def test_non_extremal_paths_are_rejected():
+    # An L S L whose first arc exceeds a half turn: u = -sign(phi) fails on it.
+    cert = rs_ompl.certify(_path([("L", 1, 4.0), ("S", 1, 1.0), ("L", 1, 0.5)]))
+    assert not cert.holds and cert.u_violation > 0.5
+    # A CSC whose arcs turn against the switching function: R S R with a backward straight.
+    assert not rs_ompl.certify(_path([("R", 1, 1.0), ("S", -1, 1.0), ("R", 1, 1.0)])).holds
+
+
+def test_most_feasible_non_optimal_words_are_rejected():
+    # Random words of the sufficient family with random pieces. Some non-optimal ones are still
+    # extremals (C|C|C with kappa = 0, C C|C with a short middle arc): the maximum principle
+    # cannot exclude them, only the paper's global reasoning does; they are the exception.
+    rng = np.random.default_rng(3)
+    rejected = passed = 0
+    for _ in range(600):
+        steps = WORDS[rng.integers(len(WORDS))][4]
+        path = _path([(st, g, float(rng.uniform(0.05, 2.5))) for st, g in steps])
+        if path.length <= rs_ompl.distance(path.start, path.goal) + 1e-6:
+            continue
+        cert = rs_ompl.certify(path)
+        if cert.holds:
+            passed += 1
+            assert len(path.segments) == 3 and "S" not in path.word
+        else:
+            rejected += 1
+    assert rejected > 10 * passed
+
+
+def test_kappa_zero_example_3():
+    cert = rs_ompl.certify(rs_ompl.shortest_path((0, 0, 0), (-0.4, -0.4, -3)))
+    assert cert.holds and cert.case == "kappa = 0"
+    assert np.all(cert.omega[:, 0] == 0.0) and abs(cert.lambda0 - 1.0) < 1e-15
+
+
+def test_straight_and_empty_paths():
+    assert rs_ompl.certify(rs_ompl.shortest_path((0, 0, 0), (5, 0, 0))).holds
+    assert rs_ompl.certify(rs_ompl.shortest_path((1, 2, 3), (1, 2, 3))).holds
+    cert = rs_ompl.certify(rs_ompl.shortest_path((0, 0, 0), (5, 0, 0)))
+    assert cert.theta0 == pytest.approx(math.pi / 2)  # omega on the negative phi axis: phi = -1
