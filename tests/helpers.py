@@ -109,18 +109,21 @@ def near_duplicate_pairs(rng: np.random.Generator, n: int, radius: float = 1.0,
     return start, goal
 
 
-def mp_end_error(path, digits: int = 40) -> float:
+def mp_end_error(path, digits: int = 40, start=None, goal=None) -> float:
     """Distance between a path's end and its goal, integrated in ``digits``-digit arithmetic.
 
     Independent of the library's integrators (``Path.advance``, ``Path.sample``): each arc is
     applied as its chord, ``2 r sin(ds / 2r)`` along the mean heading, from the exact float
-    start. Returns ``max(position error, turning radius * heading error)`` in metres.
+    start (``start``/``goal``: the poses as the caller gave them, unwrapped yaws included;
+    default the path's own). Returns ``max(position error, radius * heading error)`` in metres.
     """
     import mpmath
 
     ctx = mpmath.mp.clone() if hasattr(mpmath.mp, "clone") else mpmath.mp
     ctx.dps = digits
-    x, y, h = (ctx.mpf(v) for v in path.start)
+    start = path.start if start is None else start
+    goal = path.goal if goal is None else goal
+    x, y, h = (ctx.mpf(v) for v in start)
     r = ctx.mpf(path.turning_radius)
     for seg in path.segments:
         ds = ctx.mpf(seg.length) * seg.gear
@@ -133,7 +136,7 @@ def mp_end_error(path, digits: int = 40) -> float:
         x += chord * ctx.cos(h + turn / 2)
         y += chord * ctx.sin(h + turn / 2)
         h += turn
-    gx, gy, gh = (ctx.mpf(v) for v in path.goal)
+    gx, gy, gh = (ctx.mpf(v) for v in goal)
     dh = h - gh
     dh = abs(dh - 2 * ctx.pi * ctx.floor(dh / (2 * ctx.pi) + ctx.mpf(0.5)))
     return float(max(ctx.sqrt((x - gx) ** 2 + (y - gy) ** 2), r * dh))

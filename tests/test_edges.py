@@ -234,7 +234,8 @@ def test_inside_the_domain_ends_exactly(start, goal, radius):
     assert path.length >= chord * (1 - 1e-12)
     assert path.length == pytest.approx(rs_ompl.distance(start, goal, radius), rel=1e-12)
     scale = max(radius, chord, abs(goal[0]), abs(goal[1]))
-    assert mp_end_error(path) <= 1e-12 * scale
+    # From the poses as given (yaw 1e11 too), not the path's wrapped copies of them.
+    assert mp_end_error(path, start=start, goal=goal) <= 1e-12 * scale
 
 
 def test_batches_follow_numpy_broadcasting():
