@@ -59,10 +59,12 @@ def _solve(start, goal, turning_radius, canonical=True):
     k, code, _, l0, l1, l2, l3, l4, n, qphi, from_goal = geo.solve(
         x0, y0, t0, x1, y1, t1, r, canonical)
     lengths = (l0, l1, l2, l3, l4)
-    segments = tuple(Segment(st, g, lengths[j] * r) for st, g, j in _WORDS[k][code])
     a, b = (x0, y0, normalize_angle(t0)), (x1, y1, normalize_angle(t1))
-    # Solved from the goal (canonical order): that word, driven backwards, goes from a to b.
-    path = Path(b, a, r, segments).reversed() if from_goal else Path(a, b, r, segments)
+    if from_goal:  # solved from the goal (canonical order): drive that word backwards
+        segments = tuple(Segment(st, -g, lengths[j] * r) for st, g, j in _WORDS[k][code][::-1])
+    else:
+        segments = tuple(Segment(st, g, lengths[j] * r) for st, g, j in _WORDS[k][code])
+    path = Path(a, b, r, segments)
     return path, k, code, n, qphi, lengths
 
 
