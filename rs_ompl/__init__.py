@@ -13,6 +13,7 @@ from .rs import (  # noqa: E402
     distance,
     distances,
     normalize_angle,
+    optimal_words,
     shortest_path,
     solve_stats,
 )
@@ -59,6 +60,7 @@ __all__ = [  # the math layer's names (rs_ompl.rs.__all__) and the lazy ones abo
     "load_scene",
     "load_tpcap",
     "normalize_angle",
+    "optimal_words",
     "plan",
     "shortest_path",
     "solve_stats",

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -50,6 +51,25 @@ def _cmd_path(args: argparse.Namespace) -> int:
 
         plot_path(path, args.plot)
         print(f"plot written to {args.plot}", file=sys.stderr)
+    if args.switching:
+        from .viz_paper import plot_switching
+
+        plot_switching(path, args.switching)
+        print(f"switching plane written to {args.switching}", file=sys.stderr)
+    return 0
+
+
+def _cmd_map(args: argparse.Namespace) -> int:
+    from .viz_paper import plot_synthesis
+
+    if not (math.isfinite(args.extent) and args.extent > 0.0):
+        raise ValueError(f"--extent must be finite and positive, got {args.extent!r}")
+    if not 2 <= args.grid <= 4000:
+        raise ValueError(f"--grid must be between 2 and 4000, got {args.grid}")
+    if not math.isfinite(args.theta):
+        raise ValueError(f"--theta must be finite, got {args.theta!r}")
+    plot_synthesis(args.theta, args.plot, args.radius, args.extent, args.grid)
+    print(f"synthesis written to {args.plot}", file=sys.stderr)
     return 0
 
 
@@ -117,7 +137,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--radius", type=float, default=1.0, help="turning radius in metres")
     p.add_argument("--json", action="store_true", help="print the path as JSON")
     p.add_argument("--plot", metavar="FILE.png", help="draw the path (needs matplotlib)")
+    p.add_argument("--switching", metavar="FILE.png",
+                   help="draw the path and its switching vector (the paper's Fig. 6)")
     p.set_defaults(func=_cmd_path)
+
+    m = sub.add_parser("map", help="draw the optimal word over a grid of goals (one heading)")
+    m.add_argument("--theta", type=float, required=True, help="goal heading, radians")
+    m.add_argument("--radius", type=float, default=1.0, help="turning radius in metres")
+    m.add_argument("--extent", type=float, default=6.0, help="half-width of the square, m")
+    m.add_argument("--grid", type=int, default=1000, help="goals per side (grid x grid)")
+    m.add_argument("--plot", metavar="FILE.png", required=True)
+    m.set_defaults(func=_cmd_map)
 
     from .ompl_plugin.planners import PLANNERS, RESOLUTION
 

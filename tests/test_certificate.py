@@ -78,3 +78,23 @@ def test_straight_and_empty_paths():
     assert rs_ompl.certify(rs_ompl.shortest_path((1, 2, 3), (1, 2, 3))).holds
     cert = rs_ompl.certify(rs_ompl.shortest_path((0, 0, 0), (5, 0, 0)))
     assert cert.theta0 == pytest.approx(math.pi / 2)  # omega on the negative phi axis: phi = -1
+
+
+def test_paper_pictures_render(tmp_path):
+    from rs_ompl.cli import main
+
+    out = tmp_path / "fig6.png"
+    assert main(["path", "0", "0", "0", "-4", "3", "1", "--switching", str(out)]) == 0
+    assert out.stat().st_size > 10_000
+    out = tmp_path / "map.png"
+    assert main(["map", "--theta", "-1", "--grid", "200", "--plot", str(out)]) == 0
+    assert out.stat().st_size > 10_000
+    assert main(["map", "--theta", "-1", "--extent", "0", "--plot", str(out)]) == 2
+
+
+def test_optimal_words_match_shortest_path():
+    goals = np.random.default_rng(4).uniform(-4, 4, (300, 3))
+    words = rs_ompl.optimal_words((0.5, -1.0, 0.3), goals, 1.4)
+    assert words.shape == (300,)
+    for g, w in zip(goals, words, strict=True):
+        assert w == rs_ompl.shortest_path((0.5, -1.0, 0.3), g, 1.4).word

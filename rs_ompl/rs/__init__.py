@@ -2,7 +2,14 @@
 
 from .certificate import Certificate, certify
 from .path import Path, Segment, normalize_angle
-from .solver import SolveStats, distance, distances, shortest_path, solve_stats
+from .solver import (
+    SolveStats,
+    distance,
+    distances,
+    optimal_words,
+    shortest_path,
+    solve_stats,
+)
 
 __all__ = [
     "Certificate",
@@ -13,6 +20,7 @@ __all__ = [
     "distance",
     "distances",
     "normalize_angle",
+    "optimal_words",
     "shortest_path",
     "solve_stats",
 ]

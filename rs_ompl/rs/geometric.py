@@ -410,3 +410,18 @@ def distance_many(starts, goals, radius, n):
         b = goals[i * gi]
         out[i] = distance_one(a[0], a[1], a[2], b[0], b[1], b[2], radius)
     return out
+
+
+@njit(cache=True, parallel=True)
+def word_keys_many(starts, goals, radius, n):
+    """The optimal word of ``n`` pairs of ``(K, 3)`` rows (K = 1 or n) as packed keys:
+    ``16 type + 2 code + from_goal`` (see :func:`solve`); -1 outside the domain."""
+    si = 1 if starts.shape[0] > 1 else 0
+    gi = 1 if goals.shape[0] > 1 else 0
+    out = np.empty(n, np.int64)
+    for i in prange(n):
+        a = starts[i * si]
+        b = goals[i * gi]
+        r = solve(a[0], a[1], a[2], b[0], b[1], b[2], radius, True)
+        out[i] = 16 * r[0] + 2 * r[1] + (1 if r[10] else 0) if r[0] > 0 else -1
+    return out

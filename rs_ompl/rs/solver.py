@@ -120,12 +120,29 @@ def distance(start, goal, turning_radius: float = 1.0) -> float:
     return geo.distance_one(*a, *b, r)
 
 
-def distances(starts, goals, turning_radius: float = 1.0) -> np.ndarray:
-    """Shortest lengths (metres) between arrays of poses, broadcast by numpy's rules.
+def _word_of_key(key: int) -> str:
+    k, code, from_goal = key // 16, (key // 2) % 8, key % 2
+    steps = [(st, g) for st, g, _ in _WORDS[k][code]]
+    if from_goal:
+        steps = [(st, -g) for st, g in steps[::-1]]
+    return " ".join(f"{st}{'+' if g > 0 else '-'}" for st, g in steps)
 
-    ``starts`` and ``goals`` have shapes ``(..., 3)``; the result has their broadcast leading
-    shape (``(3,)`` with ``(N, 3)`` gives ``(N,)``, two ``(3,)`` give a 0-d array).
-    """
+
+def optimal_words(starts, goals, turning_radius: float = 1.0) -> np.ndarray:
+    """The optimal word (steering notation, e.g. ``"L+ S+ R+"``) for arrays of poses, broadcast
+    as in :func:`distances`; the batch kernel, about 0.2 us per pair."""
+    a, b, r, shape, flat_a, flat_b = _broadcast_pairs(starts, goals, turning_radius)
+    keys = geo.word_keys_many(flat_a, flat_b, r, math.prod(shape))
+    if (keys < 0).any():
+        i = int(np.argmax(keys < 0))
+        check_reach(flat_a[i * (len(flat_a) > 1)], flat_b[i * (len(flat_b) > 1)], r)
+    unique, inverse = np.unique(keys, return_inverse=True)
+    names = np.array([_word_of_key(int(k)) for k in unique], dtype=object)
+    return names[inverse].reshape(shape)
+
+
+def _broadcast_pairs(starts, goals, turning_radius):
+    """Validated inputs of a batch call and their flat ``(K, 3)`` rows (K = 1 or N)."""
     a = as_pose_array(starts, "starts")
     b = as_pose_array(goals, "goals")
     r = as_radius(turning_radius)
@@ -135,8 +152,16 @@ def distances(starts, goals, turning_radius: float = 1.0) -> np.ndarray:
         raise ValueError(
             f"starts and goals must broadcast: shapes {a.shape} and {b.shape}"
         ) from None
-    flat_a = _rows(a, shape)
-    flat_b = _rows(b, shape)
+    return a, b, r, shape, _rows(a, shape), _rows(b, shape)
+
+
+def distances(starts, goals, turning_radius: float = 1.0) -> np.ndarray:
+    """Shortest lengths (metres) between arrays of poses, broadcast by numpy's rules.
+
+    ``starts`` and ``goals`` have shapes ``(..., 3)``; the result has their broadcast leading
+    shape (``(3,)`` with ``(N, 3)`` gives ``(N,)``, two ``(3,)`` give a 0-d array).
+    """
+    a, b, r, shape, flat_a, flat_b = _broadcast_pairs(starts, goals, turning_radius)
     out = geo.distance_many(flat_a, flat_b, r, math.prod(shape))
     if np.isnan(out).any():  # only the reach can fail here: every pose was checked
         i = int(np.argmax(np.isnan(out)))
