@@ -2,8 +2,8 @@
 
 ``space="geometric"`` plans with :class:`GeometricReedsSheppStateSpace` (our metric and curves)
 and :class:`ReedsSheppMotionValidator`; ``space="ompl"`` plans with OMPL's built-in
-``ReedsSheppStateSpace`` and its own ``DiscreteMotionValidator`` at the same resolution, on the
-same world, validity checker, objective and planner settings, for comparison.
+``ReedsSheppStateSpace`` and the ``ReedsSheppMotionValidator`` OMPL installs for it, at the same
+resolution, on the same world, validity checker, objective and planner settings.
 """
 
 from __future__ import annotations
