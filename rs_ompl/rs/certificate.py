@@ -147,10 +147,9 @@ def certify(path: Path, per_segment: int = 64, tolerance: float = 1e-9) -> Certi
         return Certificate(True, "kappa = 0", None, -float(v), 1.0, 0.0, 0.0, 0.0, tolerance,
                            _arc_lengths(rows, path), omega)
     thetas, zeros = _switches(rows)
-    best = _best(rows, thetas, zeros)
-    if best is None or best[0] > tolerance:  # the switches leave theta0 free: search it
-        grid = _best(rows, list(np.linspace(-math.pi, math.pi, 721)), zeros)
-        best = grid if best is None or grid[0] < best[0] else best
+    # Every extremal meets the structural conditions exactly, so where they give candidates
+    # theta0 is one of them; only paths with one zero of psi and no cusp leave it free.
+    best = _best(rows, thetas or list(np.linspace(-math.pi, math.pi, 721)), zeros)
     worst, theta0, psi_s, u_v, v_v, h_v, lam, omega = best
     return Certificate(worst <= tolerance, "kappa > 0", theta0, psi_s, lam, u_v, v_v, h_v,
                        tolerance, _arc_lengths(rows, path), omega)
