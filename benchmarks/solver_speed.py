@@ -65,6 +65,30 @@ INTERPRETED_OURS = "interpreted: geometric, pure Python (per call)"
 INTERPRETED_REFERENCE = "interpreted: exhaustive reference (per call)"
 
 
+KERNEL_LEMMA8 = "kernel, one thread, Lemma 8 exit (per pair)"
+KERNEL_FULL = "kernel, one thread, every valid type (per pair)"
+
+
+def kernel_rows(starts: np.ndarray, goals: np.ndarray, repeats: int) -> dict[str, float]:
+    """The batch kernel on one thread with and without the Lemma 8 early exit, same pairs."""
+    import numba
+
+    from rs_ompl.rs import geometric
+
+    n = len(starts)
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        out = {}
+        for name, exit_early in ((KERNEL_LEMMA8, True), (KERNEL_FULL, False)):
+            geometric.distance_many(starts[:10], goals[:10], 1.0, 10, exit_early)
+            out[name] = best_of(lambda e=exit_early: geometric.distance_many(
+                starts, goals, 1.0, n, e), repeats) / n
+    finally:
+        numba.set_num_threads(threads)
+    return out
+
+
 def interpreted_rows(pairs: int, seed: int) -> dict[str, float]:
     """Geometric solver against the exhaustive reference in the same implementation.
 
@@ -89,7 +113,7 @@ def _interpreted_child(pairs: int, seed: int) -> None:
 
     def ours():
         for a, b in zip(sl, gl, strict=True):
-            geometric.distance_one(*a, *b, 1.0)
+            geometric.distance_one(*a, *b, 1.0, True)
 
     def reference():
         for i in range(ref_n):
@@ -147,6 +171,7 @@ def main() -> None:
     rs_ompl.distances(big_s[:10], big_g[:10])
     rows[f"rs_ompl.distances (per pair, N={args.batch})"] = best_of(
         lambda: rs_ompl.distances(big_s, big_g), args.repeats) / args.batch
+    rows.update(kernel_rows(big_s, big_g, args.repeats))
     ref_n = min(args.batch, 20_000)
     rows[f"exhaustive reference, numpy (per pair, N={ref_n})"] = best_of(
         lambda: exhaustive.lengths(big_s[:ref_n], big_g[:ref_n]), 2) / ref_n

@@ -186,17 +186,36 @@ TABLE_III = {1: (-math.pi / 2, 0), 2: (-math.pi, 0), 3: (-math.pi, 0), 4: (-math
 
 
 def test_candidates_are_the_table_iii_types_of_theta():
+    # Every valid type of Table III is evaluated, in the kernel's order, unless a beta = pi/2
+    # type that Lemma 8 proves optimal (free arcs within pi/2) ends the search early.
     rng = np.random.default_rng(5)
     starts, goals = random_pairs(rng, 400, 4.0)
-    seen = set()
+    seen, exits = set(), 0
     for s, g in zip(starts, goals, strict=True):
-        stats = rs_ompl.solve_stats(s, g)
+        path, stats = rs_ompl.shortest_path(s, g, explain=True)
         th = stats.theta_q1
         expected = sum(lo <= th <= hi for lo, hi in TABLE_III.values())
-        assert stats.candidates == expected, (th, stats.candidates, expected)
         assert TABLE_III[stats.type_id][0] <= th <= TABLE_III[stats.type_id][1]
+        arcs = [seg.length for seg in path.segments if seg.steer != "S"]
+        lemma8 = stats.case == "beta = pi/2" and arcs[0] <= math.pi / 2 and arcs[-1] <= math.pi / 2
+        if lemma8 and stats.candidates < expected:
+            exits += 1
+        else:
+            assert stats.candidates == expected, (th, stats.candidates, expected)
         seen.add(expected)
     assert seen == {5, 6, 7, 8}  # every theta band of Table III occurs
+    assert exits > 100  # and the early exit happens often
+
+
+def test_lemma8_exit_changes_no_length():
+    from rs_ompl.rs import geometric
+
+    rng = np.random.default_rng(6)
+    for scale in (0.5, 3.0, 40.0):
+        starts, goals = random_pairs(rng, 20000, scale)
+        fast = geometric.distance_many(starts, goals, 1.0, len(starts), True)
+        full = geometric.distance_many(starts, goals, 1.0, len(starts), False)
+        assert (fast == full).all()
 
 
 @pytest.mark.parametrize(

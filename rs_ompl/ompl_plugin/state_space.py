@@ -94,7 +94,7 @@ class GeometricReedsSheppStateSpace(ob.SE2StateSpace):
         # states always hold finite numbers, so the kernel is called without re-validation.
         self.distance_calls += 1
         return _distance_kernel(s1.getX(), s1.getY(), s1.getYaw(), s2.getX(), s2.getY(),
-                                s2.getYaw(), self.turning_radius)
+                                s2.getYaw(), self.turning_radius, True)
 
     def interpolate(self, s1, s2, t, state) -> None:
         self.interpolate_calls += 1

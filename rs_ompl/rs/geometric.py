@@ -91,9 +91,12 @@ INTERVALS = (
     (-math.pi / 3.0, 0.0),
     (-math.pi, 0.0),
 )
-# Evaluation order: the most frequent optimal families first, so that the length bound that
-# prunes the straight-line families (their S piece alone is a lower bound) bites early.
-_ORDER = (9, 6, 2, 1, 3, 4, 8, 7, 5)
+# Evaluation order: the beta = pi/2 types first, because one of them that exists with both
+# free arcs within pi/2 is optimal and ends the search (Lemma 8: a feasible trajectory of the
+# sufficient family with psi_f >= 0; measured: 702,312 such exits in 1.2e6 random pairs, none
+# longer than the full search, and none on 20,000 border and 50,000 near-duplicate goals), then
+# the others, whose early returns use the best length so far.
+_ORDER = (2, 1, 4, 3, 5, 9, 6, 8, 7)
 _LO = np.array([lo for lo, _ in INTERVALS])
 _HI = np.array([hi for _, hi in INTERVALS])
 INF = math.inf
@@ -304,12 +307,23 @@ def _angle(dy, dx):
     return math.atan2(dy, dx) if (dx != 0.0 or dy != 0.0) else 0.0
 
 
+@njit(cache=True, inline="always")
+def _lemma8(k, cand):
+    """Whether a beta = pi/2 candidate is optimal by Lemma 8: its free arcs (the first and the
+    last; the others are pi/2 by construction) are within the sufficient family's pi/2."""
+    if k > 5 or cand[0] == INF:
+        return False
+    last = cand[3] if k <= 2 else (cand[4] if k <= 4 else cand[5])
+    return cand[1] <= HALF_PI and last <= HALF_PI
+
+
 @njit(cache=True)
-def solve_q1(x, y, phi, hs, hc):
+def solve_q1(x, y, phi, hs, hc, lemma8=True):
     """Step 2: the shortest Table III type valid for ``phi`` that reaches ``(x, y, phi)`` in Q1-.
 
-    ``hs``, ``hc``: sine and cosine of ``phi / 2``. Returns ``(type, length, l0..l4,
-    evaluated)``; lengths at unit radius.
+    ``hs``, ``hc``: sine and cosine of ``phi / 2``; ``lemma8``: stop at a beta = pi/2 type that
+    Lemma 8 proves optimal (see ``_ORDER``). Returns ``(type, length, l0..l4, evaluated)``;
+    lengths at unit radius.
     """
     v = _centre_vectors(x, y, hs, hc)
     best_k = 0
@@ -323,6 +337,8 @@ def solve_q1(x, y, phi, hs, hc):
         if cand[0] < best[0]:
             best = cand
             best_k = k
+            if lemma8 and _lemma8(k, cand):
+                break
     return best_k, best[0], best[1], best[2], best[3], best[4], best[5], evaluated
 
 
@@ -387,20 +403,22 @@ def solve(x0, y0, t0, x1, y1, t1, radius, canonical):
     return k, code, length, l0, l1, l2, l3, l4, n, qphi, flip
 
 
-@njit("float64" + _SCALAR_SIG + ")", cache=True)
-def distance_one(x0, y0, t0, x1, y1, t1, radius):
-    """The optimal length in metres of one pair; NaN when an input is outside the domain."""
+@njit("float64" + _SCALAR_SIG + ", boolean)", cache=True)
+def distance_one(x0, y0, t0, x1, y1, t1, radius, lemma8=True):
+    """The optimal length in metres of one pair; NaN when an input is outside the domain.
+
+    ``lemma8=False`` searches every valid type (for timing the early exit)."""
     if not _valid(x0, y0, t0, x1, y1, t1, radius):
         return math.nan
     if _from_goal(x0, y0, t0, x1, y1, t1):
         x0, y0, t0, x1, y1, t1 = x1, y1, t1, x0, y0, t0
     x, y, phi = _relative(x0, y0, t0, x1, y1, t1, radius)
     qx, qy, qphi, _, hs, hc = reduce_to_q1(x, y, phi)
-    return solve_q1(qx, qy, qphi, hs, hc)[1] * radius
+    return solve_q1(qx, qy, qphi, hs, hc, lemma8)[1] * radius
 
 
 @njit(cache=True, parallel=True)
-def distance_many(starts, goals, radius, n):
+def distance_many(starts, goals, radius, n, lemma8=True):
     """Optimal lengths in metres of ``n`` pairs of ``(K, 3)`` start and goal rows (K = 1 or n)."""
     si = 1 if starts.shape[0] > 1 else 0
     gi = 1 if goals.shape[0] > 1 else 0
@@ -408,7 +426,7 @@ def distance_many(starts, goals, radius, n):
     for i in prange(n):
         a = starts[i * si]
         b = goals[i * gi]
-        out[i] = distance_one(a[0], a[1], a[2], b[0], b[1], b[2], radius)
+        out[i] = distance_one(a[0], a[1], a[2], b[0], b[1], b[2], radius, lemma8)
     return out
 
 

@@ -107,7 +107,7 @@ def distance(start, goal, turning_radius: float = 1.0) -> float:
     try:  # fast path: the kernel flags non-finite input with NaN, numba rejects non-numbers
         x0, y0, t0 = start
         x1, y1, t1 = goal
-        d = geo.distance_one(x0, y0, t0, x1, y1, t1, turning_radius)
+        d = geo.distance_one(x0, y0, t0, x1, y1, t1, turning_radius, True)
     except (TypeError, ValueError):
         d = math.nan
     if d == d and type(start) is not bytes and type(goal) is not bytes:  # noqa: E721
@@ -117,7 +117,7 @@ def distance(start, goal, turning_radius: float = 1.0) -> float:
     b = as_pose(goal, "goal")
     r = as_radius(turning_radius)
     check_reach(a, b, r)
-    return geo.distance_one(*a, *b, r)
+    return geo.distance_one(*a, *b, r, True)
 
 
 def _word_of_key(key: int) -> str:
