@@ -5,12 +5,15 @@ from .ompl_plugin.exit_cure import install as _install_exit_cure
 _install_exit_cure()  # first: any later ``from ompl import base`` is then exit-safe
 
 from .rs import (  # noqa: E402
+    Certificate,
     Path,
     Segment,
     SolveStats,
+    certify,
     distance,
     distances,
     normalize_angle,
+    optimal_words,
     shortest_path,
     solve_stats,
 )
@@ -40,6 +43,8 @@ def __getattr__(name: str):
 
 
 __all__ = [  # the math layer's names (rs_ompl.rs.__all__) and the lazy ones above
+    "Certificate",
+    "certify",
     "GeometricReedsSheppStateSpace",
     "Path",
     "PlanResult",
@@ -55,6 +60,7 @@ __all__ = [  # the math layer's names (rs_ompl.rs.__all__) and the lazy ones abo
     "load_scene",
     "load_tpcap",
     "normalize_angle",
+    "optimal_words",
     "plan",
     "shortest_path",
     "solve_stats",

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import re
 from collections.abc import Callable
 from pathlib import Path
@@ -58,9 +57,9 @@ seed = int_range(1, MAX_SEED)
 
 
 def check_output_file(option: str, value: str | None) -> None:
-    """Refuse, before any work, an output file that cannot be written: a folder, a missing or
-    read-only folder. Errors only found when writing (a full disk) go through
-    :func:`write_output`."""
+    """Refuse, before any work, an output file that cannot be written: a folder, a missing
+    folder, a place where no file can be opened. Errors only found when writing (a full disk)
+    go through :func:`write_output`."""
     if value is None:
         return
     path = Path(value)
@@ -69,8 +68,14 @@ def check_output_file(option: str, value: str | None) -> None:
     folder = path.parent
     if not folder.is_dir():
         raise ValueError(f"{option} {value}: folder {str(folder)!r} does not exist")
-    if not os.access(path if path.exists() else folder, os.W_OK):
-        raise ValueError(f"{option} {value}: not writable")
+    existed = path.exists()
+    try:  # open without truncating; a file made only for this probe is removed again
+        with open(path, "a"):
+            pass
+    except OSError as exc:
+        raise ValueError(f"{option} {value}: cannot write: {exc.strerror or exc}") from None
+    if not existed:
+        path.unlink(missing_ok=True)
 
 
 def write_output(option: str, value: str, write: Callable[[str], None]) -> None:

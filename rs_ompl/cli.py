@@ -7,6 +7,7 @@ written), 130 interrupted (Ctrl-C).
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 
 from . import __version__
@@ -30,6 +31,7 @@ def _cmd_path(args: argparse.Namespace) -> int:
     from . import shortest_path
 
     check_output_file("--plot", args.plot)
+    check_output_file("--switching", args.switching)
     start = (args.X0, args.Y0, args.YAW0)
     goal = (args.X1, args.Y1, args.YAW1)
     path, stats = shortest_path(start, goal, args.radius, explain=True)
@@ -51,6 +53,27 @@ def _cmd_path(args: argparse.Namespace) -> int:
 
         write_output("--plot", args.plot, lambda f: plot_path(path, f))
         print(f"plot written to {args.plot}", file=sys.stderr)
+    if args.switching:
+        from .viz_paper import plot_switching
+
+        write_output("--switching", args.switching, lambda f: plot_switching(path, f))
+        print(f"switching plane written to {args.switching}", file=sys.stderr)
+    return 0
+
+
+def _cmd_map(args: argparse.Namespace) -> int:
+    from .viz_paper import plot_synthesis
+
+    if not (math.isfinite(args.extent) and args.extent > 0.0):
+        raise ValueError(f"--extent must be finite and positive, got {args.extent!r}")
+    if not 2 <= args.grid <= 4000:
+        raise ValueError(f"--grid must be between 2 and 4000, got {args.grid}")
+    if not math.isfinite(args.theta):
+        raise ValueError(f"--theta must be finite, got {args.theta!r}")
+    check_output_file("--plot", args.plot)
+    write_output("--plot", args.plot,
+                 lambda f: plot_synthesis(args.theta, f, args.radius, args.extent, args.grid))
+    print(f"synthesis written to {args.plot}", file=sys.stderr)
     return 0
 
 
@@ -86,7 +109,8 @@ def _write_plan_outputs(args: argparse.Namespace, scene, result) -> None:
     if args.plot:
         from .viz import plot_plan
 
-        write_output("--plot", args.plot, lambda f: plot_plan(scene, result, f))
+        write_output("--plot", args.plot,
+                     lambda f: plot_plan(scene, result, f, show_tree=args.show_tree))
         print(f"wrote {args.plot}", file=sys.stderr)
     if args.gif:
         if result.solved:
@@ -112,7 +136,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     print(f"planning {scene.name} with {args.planner} on the {args.space} space for "
           f"{args.time} s ...", file=sys.stderr, flush=True)
     result = plan(scene, args.planner, args.time, args.space, args.seed, not args.no_simplify,
-                  args.resolution, grow_from=args.grow_from)
+                  args.resolution, grow_from=args.grow_from, tight_end=not args.no_tight_end)
     print(f"scene:    {scene.name}")
     print(f"solved:   {result.solved} ({result.reason})")
     if result.solved:
@@ -120,6 +144,15 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         print(f"cusps:    {result.cusps}")
         print(f"states:   {len(result.states)}")
     print(f"time:     {result.planning_time:.2f} s")
+    if "tight_end_poses" in result.stats:
+        st = result.stats
+        shot = st.get("tight_end_shot")
+        print(f"stage:    {st['tight_end_poses']} tight-end poses, {st['tight_end_nodes']} "
+              f"manoeuvre poses in {st['tight_end_time']:.2f} s; exact shot: "
+              + (f"{shot:.2f} m" if shot is not None else "none"))
+    else:
+        print("stage:    not needed (the planner found a solution in its first "
+              "share of the time)" if not args.no_tight_end else "stage:    off")
     print("stats:    " + ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
                                    for k, v in result.stats.items()))
     _write_plan_outputs(args, scene, result)
@@ -136,7 +169,21 @@ def _add_path_parser(sub) -> None:
     p.add_argument("--radius", type=float, default=1.0, help="turning radius in metres")
     p.add_argument("--json", action="store_true", help="print the path as JSON")
     p.add_argument("--plot", metavar="FILE.png", help="draw the path (needs matplotlib)")
+    p.add_argument("--switching", metavar="FILE.png",
+                   help="draw the path and its switching vector (the paper's Fig. 6)")
     p.set_defaults(func=_cmd_path)
+
+
+def _add_map_parser(sub) -> None:
+    m = sub.add_parser("map", help="draw the optimal word over a grid of goals (one heading)",
+                       description="The optimal synthesis: the optimal word for every goal of "
+                       "a grid, one goal heading.", formatter_class=HelpFormatter)
+    m.add_argument("--theta", type=float, required=True, help="goal heading, radians")
+    m.add_argument("--radius", type=float, default=1.0, help="turning radius in metres")
+    m.add_argument("--extent", type=float, default=6.0, help="half-width of the square, m")
+    m.add_argument("--grid", type=int, default=1000, help="goals per side (grid x grid)")
+    m.add_argument("--plot", metavar="FILE.png", required=True, help="the picture to write")
+    m.set_defaults(func=_cmd_map)
 
 
 def _add_plan_parser(sub) -> None:
@@ -164,6 +211,10 @@ def _add_plan_parser(sub) -> None:
                    help="keep the planner's path as it is (no shortcutting)")
     q.add_argument("--grow-from", default="auto", choices=("auto", "start", "goal"),
                    help="the end the tree grows from (auto: the one with less clearance)")
+    q.add_argument("--no-tight-end", action="store_true",
+                   help="skip the tight-end stage (manoeuvres out of tight ends)")
+    q.add_argument("--show-tree", action="store_true",
+                   help="with --plot: draw the tight-end stage's manoeuvre trees")
     q.add_argument("--plot", metavar="OUT.png", help="draw the scene and the path")
     q.add_argument("--gif", metavar="OUT.gif", help="animate the car along the path")
     q.add_argument("--json", metavar="OUT.json", help="write the result as JSON")
@@ -181,6 +232,7 @@ def build_parser() -> argparse.ArgumentParser:
                         version=f"rs-ompl {__version__} (for ompl 1.7.0)")
     sub = parser.add_subparsers(dest="command", required=True)
     _add_path_parser(sub)
+    _add_map_parser(sub)
     _add_plan_parser(sub)
     s = sub.add_parser("scenes", help="list the bundled scenes",
                        description="The bundled scenes: name and description.")
@@ -193,8 +245,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the command line on ``argv`` (default ``sys.argv[1:]``); return the exit status
+    (argparse's usage errors included: 2, after its message)."""
     parser = build_parser()
-    args = parser.parse_args(protect_negative_numbers(sys.argv[1:] if argv is None else argv))
+    try:
+        args = parser.parse_args(protect_negative_numbers(sys.argv[1:] if argv is None
+                                                          else argv))
+    except SystemExit as exc:  # --help, --version (0) or a usage error (2)
+        return exc.code if isinstance(exc.code, int) else 2
     try:
         return args.func(args)
     except (ValueError, TypeError, RuntimeError) as exc:

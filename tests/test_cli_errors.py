@@ -35,9 +35,7 @@ def test_negative_numbers_are_values(capsys):
     (["bench", "planners", "--jobs", "0"], "--jobs"),
 ])
 def test_bad_numbers_exit_2(argv, option, capsys):
-    with pytest.raises(SystemExit) as exc:
-        main(argv)
-    assert exc.value.code == 2
+    assert main(argv) == 2
     err = capsys.readouterr().err
     assert f"argument {option}" in err and "Traceback" not in err
 
@@ -49,9 +47,7 @@ def test_bad_output_destination_before_planning(where, tmp_path, capsys):
     for option in ("--plot", "--json", "--gif"):
         assert main(["plan", "three-point-turn", option, str(target)]) == 2
         err = capsys.readouterr().err
-        assert err.startswith("rs-ompl: error: " + option) or "planning" in err, err
-        if where != "readonly":  # refused before planning
-            assert "planning" not in err
+        assert err.startswith("rs-ompl: error: " + option), err  # before planning
     assert main(["path", "0", "0", "0", "1", "1", "1", "--plot", str(target)]) == 2
     assert "--plot" in capsys.readouterr().err
 
@@ -86,15 +82,12 @@ def test_unsolved_result_json_is_strict():
 
 
 def test_version_and_help_with_defaults(capsys):
-    with pytest.raises(SystemExit) as exc:
-        main(["--version"])
-    assert exc.value.code == 0 and "rs-ompl 0.1.0" in capsys.readouterr().out
-    with pytest.raises(SystemExit):
-        main(["plan", "--help"])
+    assert main(["--version"]) == 0 and "rs-ompl 0.1.0" in capsys.readouterr().out
+    assert main(["plan", "--help"]) == 0
     out = capsys.readouterr().out
     assert "(default: rrtstar)" in out and "(default: 5.0)" in out and "``" not in out
-    with pytest.raises(SystemExit):
-        main(["--help"])
+    assert "(default: None)" not in out and "(default: False)" not in out
+    assert main(["--help"]) == 0
     assert "``" not in capsys.readouterr().out
 
 

@@ -43,6 +43,7 @@ class RunSpec:
     seed: int
     time_limit: float
     resolution: float = 0.1
+    tight_end: bool = True  # plan(..., tight_end=): the tight-end stage on or off
     scene_id: str = ""
 
     @property
@@ -55,7 +56,8 @@ class RunSpec:
         """A file-name-safe identity of the run (used to resume sweeps)."""
         scene = self.scene_id or safe_name(self.scene_stem)
         return safe_name(f"{scene}__{self.planner}__{self.space}__t{self.time_limit:g}"
-                         f"__s{self.seed}", limit=200)
+                         f"__s{self.seed}" + ("" if self.tight_end else "__nostage"),
+                         limit=200)
 
 
 def execute(spec: RunSpec) -> dict:
@@ -67,7 +69,8 @@ def execute(spec: RunSpec) -> dict:
 
     scene = load_any(spec.scene)
     result = plan(scene, spec.planner, spec.time_limit, spec.space, spec.seed,
-                  resolution=spec.resolution, progress_interval=PROGRESS_INTERVAL)
+                  resolution=spec.resolution, progress_interval=PROGRESS_INTERVAL,
+                  tight_end=spec.tight_end)
     stats = dict(result.stats)
     peak_kib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     return {

@@ -25,12 +25,12 @@ SCHEDULER_TIMEOUT = 5.0  # seconds to reach a Dask scheduler before giving up
 
 
 def make_specs(scenes, planners, spaces, seeds: int, time_limit: float,
-               resolution: float = 0.1) -> list[RunSpec]:
+               resolution: float = 0.1, tight_end: bool = True) -> list[RunSpec]:
     """The full product, seeds numbered 1..``seeds`` (the same seeds for every space); a scene
     given twice (same content) is run once."""
     ids = {str(scene): scene_id(scene) for scene in scenes}
     specs = [RunSpec(str(scene), planner, space, seed, float(time_limit), resolution,
-                     ids[str(scene)])
+                     tight_end, ids[str(scene)])
              for scene, planner, space, seed in itertools.product(
                  scenes, planners, spaces, range(1, seeds + 1))]
     unique: dict[str, RunSpec] = {}

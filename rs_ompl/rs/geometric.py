@@ -32,20 +32,24 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .angles import wrap_angle
+from .domain import MAX_ABS_COORD, MAX_ABS_YAW, MAX_RADIUS, MAX_REACH, MIN_RADIUS
 from .symmetry import reduce_to_q1
 
 TWO_PI = 2.0 * math.pi
 HALF_PI = 0.5 * math.pi
-# Feasibility tolerance at family borders, relative to the border value (unit radius): a
-# candidate whose existence condition (say d^2 >= 4) fails by less than this fraction, a few
-# times the rounding error of d^2, is clamped onto the border instead of being dropped, so no
-# goal on a border falls into a gap between two families. Kept this small so that clamping
-# moves the end by no more than rounding does, even for goals 1e-7 from the start.
-FEAS = 1e-15
-# A wrapped angle this close to 2 pi is a rounding artefact of an angle that is really 0.
-ANGLE_TOL = 1e-12
-# Tolerance on the Table III theta intervals (radians).
-THETA_TOL = 1e-9
+# Existence conditions (say q = d^2 - 4 >= 0) are tested exactly, without a tolerance: q is
+# formed without cancellation, and where rounding drops a candidate on its border the
+# neighbouring type, whose word shares the border path (one piece of length 0), returns it.
+# (Measured: a relative tolerance of 0, 8 eps or 8000 eps gave the same lengths on 3,000
+# border and near-duplicate goals against the 40-digit reference.)
+# Symmetric acceptance of arc angles (radians): an arc computed in [-ANGLE_TOL, 0) is an arc
+# of 0 that rounding pushed below, and becomes 0 instead of a full turn. The arcs are sums of
+# at most four angles of size < 2 pi, each accurate to an ulp, because the centre vectors are
+# formed without cancellation (see solve_q1): their rounding is ~1e-15 rad whatever the
+# distance between the poses, so an absolute tolerance is the scale-aware one here. Clamping
+# moves the end by at most ANGLE_TOL turning radii.
+ANGLE_TOL = 2e-15
 
 # (steer, gear) of each type, ids as in the module docstring (index 0 unused).
 PATTERNS = (
@@ -87,9 +91,12 @@ INTERVALS = (
     (-math.pi / 3.0, 0.0),
     (-math.pi, 0.0),
 )
-# Evaluation order: the most frequent optimal families first, so that the length bound that
-# prunes the straight-line families (their S piece alone is a lower bound) bites early.
-_ORDER = (9, 6, 2, 1, 3, 4, 8, 7, 5)
+# Evaluation order: the beta = pi/2 types first, because one of them that exists with both
+# free arcs within pi/2 is optimal and ends the search (Lemma 8: a feasible trajectory of the
+# sufficient family with psi_f >= 0; measured: 702,312 such exits in 1.2e6 random pairs, none
+# longer than the full search, and none on 20,000 border and 50,000 near-duplicate goals), then
+# the others, whose early returns use the best length so far.
+_ORDER = (2, 1, 4, 3, 5, 9, 6, 8, 7)
 _LO = np.array([lo for lo, _ in INTERVALS])
 _HI = np.array([hi for _, hi in INTERVALS])
 INF = math.inf
@@ -97,32 +104,34 @@ INF = math.inf
 
 @njit(cache=True, inline="always")
 def _wrap(a: float) -> float:
-    """An arc angle in ``[0, 2 pi)``; rounding noise just below 2 pi becomes 0.
+    """An arc angle in ``[0, 2 pi)``; an angle in ``[-ANGLE_TOL, 0)`` is rounding: it becomes 0.
 
     The arguments here are sums of a few angles (|a| < 5 pi), so shifting by 2 pi is exact
     enough and much cheaper than a floating-point remainder.
     """
-    while a < 0.0:
-        a += TWO_PI
-    while a >= TWO_PI:
+    while a >= TWO_PI - ANGLE_TOL:
         a -= TWO_PI
-    return 0.0 if a > TWO_PI - ANGLE_TOL else a
+    while a < -ANGLE_TOL:
+        a += TWO_PI
+    return a if a >= 0.0 else 0.0
 
 
-# Each candidate gets the vector D = (dx, dy) between the two circle centres it joins, d^2 = |D|^2
-# and h = atan2(D) (shared by the types that join the same pair of circles), the goal heading
-# phi and the best length so far (a candidate that cannot beat it returns early).
+# Each candidate gets the vector D between the two circle centres it joins as d^2 = |D|^2 and
+# h = atan2(D) (shared by the types that join the same pair of circles). The types that join
+# opposite circles (start left, goal right or the reverse), whose borders are at d = 2, also
+# get q = d^2 - 4 formed without cancellation. phi is the goal heading, bound the best length
+# so far (a candidate that cannot beat it returns early).
 _NONE = (INF, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 # --- Case beta = pi/2: types 1-5 (S piece; the switching vector stops on the phi axis) ------
 
 
 @njit(cache=True, inline="always")
-def _t1_lsr(d2, h, phi, bound):
+def _t1_lsr(h, q, phi, bound):
     """L+a S+s R+b: inner tangent, start left circle -> goal right circle: D = R(a) (s, -2)."""
-    if d2 < 4.0 * (1.0 - FEAS):
+    if q < 0.0:
         return _NONE
-    s = math.sqrt(max(d2 - 4.0, 0.0))
+    s = math.sqrt(q)
     if s >= bound:  # the arcs only add: no shorter than the best so far
         return _NONE
     a = _wrap(h + math.atan2(2.0, s))
@@ -144,9 +153,9 @@ def _t2_rsr(d2, h, phi, bound):
 @njit(cache=True, inline="always")
 def _t3_lsrl(d2, h, phi, bound):
     """L+a S+s R+pi/2 L-b: start left -> goal left circle, D = R(a) (s + 2, -2)."""
-    if d2 < 8.0 * (1.0 - FEAS):
+    if d2 < 8.0:
         return _NONE
-    s = max(math.sqrt(max(d2 - 4.0, 0.0)) - 2.0, 0.0)
+    s = math.sqrt(d2 - 4.0) - 2.0  # >= 0: d2 >= 8 and sqrt is monotone
     if s + HALF_PI >= bound:
         return _NONE
     a = _wrap(h + math.atan2(2.0, s + 2.0))
@@ -155,12 +164,11 @@ def _t3_lsrl(d2, h, phi, bound):
 
 
 @njit(cache=True, inline="always")
-def _t4_rsrl(d2, h, phi, bound):
+def _t4_rsrl(d2, h, q, phi, bound):
     """R+a S+s R+pi/2 L-b: start right -> goal left circle, D = (s + 2) (cos h, sin h)."""
-    d = math.sqrt(d2)
-    if d < 2.0 * (1.0 - FEAS):
+    if q < 0.0:
         return _NONE
-    s = max(d - 2.0, 0.0)
+    s = q / (math.sqrt(d2) + 2.0)  # d - 2 = (d^2 - 4) / (d + 2)
     if s + HALF_PI >= bound:
         return _NONE
     a = _wrap(-h)
@@ -171,9 +179,9 @@ def _t4_rsrl(d2, h, phi, bound):
 @njit(cache=True, inline="always")
 def _t5_rlsrl(d2, h, phi, bound):
     """R-a L+pi/2 S+s R+pi/2 L-b: start right -> goal left, D = R(a + pi/2) (s + 4, -2)."""
-    if d2 < 20.0 * (1.0 - FEAS):
+    if d2 < 20.0:
         return _NONE
-    s = max(math.sqrt(max(d2 - 4.0, 0.0)) - 4.0, 0.0)
+    s = math.sqrt(d2 - 4.0) - 4.0  # >= 0: d2 >= 20
     if s + math.pi >= bound:
         return _NONE
     a = _wrap(h + math.atan2(2.0, s + 4.0) - HALF_PI)
@@ -187,10 +195,9 @@ def _t5_rlsrl(d2, h, phi, bound):
 @njit(cache=True, inline="always")
 def _t6_lrl(d2, h, phi, bound):
     """L+a R+b L-c, equation (13): start left -> goal left, isosceles triangle 2, 2, d."""
-    d = math.sqrt(d2)
-    if d > 4.0 * (1.0 + FEAS):
+    if d2 > 16.0:
         return _NONE
-    beta = 2.0 * math.asin(min(0.25 * d, 1.0))
+    beta = 2.0 * math.asin(0.25 * math.sqrt(d2))  # d2 <= 16
     if beta >= bound:
         return _NONE
     a = _wrap(h + 0.5 * beta)
@@ -199,38 +206,35 @@ def _t6_lrl(d2, h, phi, bound):
 
 
 @njit(cache=True, inline="always")
-def _t7_lrlr(d2, h, phi, bound):
+def _t7_lrlr(d2, h, q, phi, bound):
     """L+a R+b L-b R-c: start left -> goal right, D = 2 (1 - 2 cos b) along a - b + pi/2.
 
-    Both roots of ``d = 2 |1 - 2 cos b|`` are tried (b <= pi/3 and b >= pi/3).
+    ``d = 2 |1 - 2 cos b|`` has a root with b <= pi/3 (d <= 2) and one with b >= pi/3; only the
+    first is ever optimal (measured: of 1.2e6 random pairs, 33,477 took this type, none with
+    b > pi/3, and dropping the second root changed no length on 4e5 random pairs or on the
+    40-digit border and near-duplicate sets), so only it is evaluated, in the half-angle form
+    ``1 - cos b = 2 sin^2(b/2) = (2 - d) / 4``, well conditioned where b vanishes.
     """
+    if q > 0.0:  # d > 2
+        return _NONE
     d = math.sqrt(d2)
-    best = INF
-    ra = rb = rc = 0.0
-    if d <= 2.0 * (1.0 + FEAS):  # 1 - 2 cos b = -d/2
-        b = math.acos(min(0.5 + 0.25 * d, 1.0))
-        a = _wrap(h + HALF_PI + b)
-        c = _wrap(phi - a + 2.0 * b)
-        best, ra, rb, rc = a + 2.0 * b + c, a, b, c
-    if d <= 6.0 * (1.0 + FEAS):  # 1 - 2 cos b = +d/2
-        b = math.acos(max(0.5 - 0.25 * d, -1.0))
-        a = _wrap(h - HALF_PI + b)
-        c = _wrap(phi - a + 2.0 * b)
-        if a + 2.0 * b + c < best:
-            best, ra, rb, rc = a + 2.0 * b + c, a, b, c
-    return best, ra, rb, rb, rc, 0.0
+    b = 2.0 * math.asin(math.sqrt(-q / (d + 2.0) * 0.125))
+    if 2.0 * b >= bound:
+        return _NONE
+    a = _wrap(h + HALF_PI + b)
+    c = _wrap(phi - a + 2.0 * b)
+    return a + 2.0 * b + c, a, b, b, c, 0.0
 
 
 @njit(cache=True, inline="always")
-def _t8_rlrl(d2, h, phi, bound):
-    """R-a L+b R+b L-c: start right -> goal left, d^2 = 20 - 16 cos b."""
-    if d2 < 4.0 * (1.0 - FEAS) or d2 > 20.0 * (1.0 + FEAS):
+def _t8_rlrl(d2, h, q, phi, bound):
+    """R-a L+b R+b L-c: start right -> goal left, d^2 = 20 - 16 cos b, so 1 - cos b = q / 16."""
+    if q < 0.0 or d2 > 20.0:
         return _NONE
-    cb = min(max((20.0 - d2) / 16.0, 0.0), 1.0)
-    b = math.acos(cb)
+    b = 2.0 * math.asin(math.sqrt(q / 32.0))  # q <= 16: b <= pi / 2
     if 2.0 * b >= bound:
         return _NONE
-    a = _wrap(h - HALF_PI + math.atan2(math.sin(b), 2.0 - cb))
+    a = _wrap(h - HALF_PI + math.atan2(math.sin(b), 1.0 + q / 16.0))
     c = _wrap(a - phi)
     return a + 2.0 * b + c, a, b, b, c, 0.0
 
@@ -241,10 +245,9 @@ def _t8_rlrl(d2, h, phi, bound):
 @njit(cache=True, inline="always")
 def _t9_rlr(d2, h, phi, bound):
     """R+a L-b R+c, equation (14): start right -> goal right; the heading turns clockwise."""
-    d = math.sqrt(d2)
-    if d > 4.0 * (1.0 + FEAS):
+    if d2 > 16.0:
         return _NONE
-    b = 2.0 * math.asin(min(0.25 * d, 1.0))
+    b = 2.0 * math.asin(0.25 * math.sqrt(d2))  # d2 <= 16
     if b >= bound:
         return _NONE
     a = _wrap(math.pi - 0.5 * b - h)
@@ -254,64 +257,95 @@ def _t9_rlr(d2, h, phi, bound):
 
 @njit(cache=True, inline="always")
 def _candidate(k, v, phi, bound):
-    """Type ``k`` on the centre vectors ``v``: (d2, h) of ll, rl, lr, rr (start, goal circle)."""
+    """Type ``k`` on the centre vectors ``v`` (see :func:`_centre_vectors`)."""
     if k == 1:
-        return _t1_lsr(v[4], v[5], phi, bound)
+        return _t1_lsr(v[6], v[7], phi, bound)
     if k == 2:
-        return _t2_rsr(v[6], v[7], phi, bound)
+        return _t2_rsr(v[8], v[9], phi, bound)
     if k == 3:
         return _t3_lsrl(v[0], v[1], phi, bound)
     if k == 4:
-        return _t4_rsrl(v[2], v[3], phi, bound)
+        return _t4_rsrl(v[2], v[3], v[4], phi, bound)
     if k == 5:
         return _t5_rlsrl(v[2], v[3], phi, bound)
     if k == 6:
         return _t6_lrl(v[0], v[1], phi, bound)
     if k == 7:
-        return _t7_lrlr(v[4], v[5], phi, bound)
+        return _t7_lrlr(v[5], v[6], v[7], phi, bound)
     if k == 8:
-        return _t8_rlrl(v[2], v[3], phi, bound)
-    return _t9_rlr(v[6], v[7], phi, bound)
+        return _t8_rlrl(v[2], v[3], v[4], phi, bound)
+    return _t9_rlr(v[8], v[9], phi, bound)
 
 
 @njit(cache=True, inline="always")
-def _vec(dx, dy):
-    d2 = dx * dx + dy * dy
-    return d2, (math.atan2(dy, dx) if d2 > 0.0 else 0.0)
+def _centre_vectors(x, y, hs, hc):
+    """Vectors between the start's and the goal's turning-circle centres, without cancellation.
+
+    The goal ``(x, y, phi)`` has ``hs, hc = sin(phi / 2), cos(phi / 2)``; its circles are centred
+    at ``(x -+ sin phi, y +- cos phi)``, the start's at ``(0, +-1)``. Writing ``1 - cos phi`` as
+    ``2 hs^2`` keeps every component as accurate as the goal itself, so goals a hair from the
+    start keep their direction (``y + cos phi - 1`` would round to a multiple of 1e-16).
+    Returns ``(d2, h)`` of ll, ``(d2, h, q)`` of rl and lr, ``(d2, h)`` of rr (first letter:
+    start circle, second: goal circle), ``q = d2 - 4``.
+    """
+    sp = 2.0 * hs * hc
+    vers = 2.0 * hs * hs  # 1 - cos phi
+    llx, lly = x - sp, y - vers
+    rrx, rry = x + sp, y + vers
+    ll2 = llx * llx + lly * lly
+    rr2 = rrx * rrx + rry * rry
+    q_rl = llx * llx + lly * (lly + 4.0)  # |ll + (0, 2)|^2 - 4
+    q_lr = rrx * rrx + rry * (rry - 4.0)  # |rr - (0, 2)|^2 - 4
+    return (ll2, _angle(lly, llx),
+            q_rl + 4.0, math.atan2(lly + 2.0, llx), q_rl,
+            q_lr + 4.0, math.atan2(rry - 2.0, rrx), q_lr,
+            rr2, _angle(rry, rrx))
+
+
+@njit(cache=True, inline="always")
+def _angle(dy, dx):
+    return math.atan2(dy, dx) if (dx != 0.0 or dy != 0.0) else 0.0
+
+
+@njit(cache=True, inline="always")
+def _lemma8(k, cand):
+    """Whether a beta = pi/2 candidate is optimal by Lemma 8: its free arcs (the first and the
+    last; the others are pi/2 by construction) are within the sufficient family's pi/2."""
+    if k > 5 or cand[0] == INF:
+        return False
+    last = cand[3] if k <= 2 else (cand[4] if k <= 4 else cand[5])
+    return cand[1] <= HALF_PI and last <= HALF_PI
 
 
 @njit(cache=True)
-def solve_q1(x, y, phi, sp, cp):
+def solve_q1(x, y, phi, hs, hc, lemma8=True):
     """Step 2: the shortest Table III type valid for ``phi`` that reaches ``(x, y, phi)`` in Q1-.
 
-    ``sp``, ``cp``: sine and cosine of ``phi``. Returns ``(type, length, l0..l4, evaluated)``;
+    ``hs``, ``hc``: sine and cosine of ``phi / 2``; ``lemma8``: stop at a beta = pi/2 type that
+    Lemma 8 proves optimal (see ``_ORDER``). Returns ``(type, length, l0..l4, evaluated)``;
     lengths at unit radius.
     """
-    lx, ly = x - sp, y + cp  # the goal's left circle centre
-    rx, ry = x + sp, y - cp  # the goal's right circle centre
-    # Start circles: left (0, 1), right (0, -1). First letter: start circle, second: goal's.
-    ll = _vec(lx, ly - 1.0)
-    rl = _vec(lx, ly + 1.0)
-    lr = _vec(rx, ry - 1.0)
-    rr = _vec(rx, ry + 1.0)
-    v = (ll[0], ll[1], rl[0], rl[1], lr[0], lr[1], rr[0], rr[1])
+    v = _centre_vectors(x, y, hs, hc)
     best_k = 0
     best = (INF, 0.0, 0.0, 0.0, 0.0, 0.0)
     evaluated = 0
     for k in _ORDER:
-        if phi < _LO[k] - THETA_TOL or phi > _HI[k] + THETA_TOL:
+        if phi < _LO[k] or phi > _HI[k]:
             continue
         evaluated += 1
         cand = _candidate(k, v, phi, best[0])
         if cand[0] < best[0]:
             best = cand
             best_k = k
+            if lemma8 and _lemma8(k, cand):
+                break
     return best_k, best[0], best[1], best[2], best[3], best[4], best[5], evaluated
 
 
 @njit(cache=True, inline="always")
 def _relative(x0, y0, t0, x1, y1, t1, radius):
     """The goal in the start's frame at unit radius, heading in ``(-pi, pi]``."""
+    t0 = wrap_angle(t0)
     c = math.cos(t0)
     s = math.sin(t0)
     dx = x1 - x0
@@ -319,59 +353,93 @@ def _relative(x0, y0, t0, x1, y1, t1, radius):
     inv = 1.0 / radius
     x = (c * dx + s * dy) * inv
     y = (-s * dx + c * dy) * inv
-    phi = t1 - t0
-    if phi > math.pi or phi <= -math.pi:  # wrap only when needed: small angles stay exact
-        phi -= TWO_PI * math.floor((phi + math.pi) / TWO_PI)
-        if phi <= -math.pi:
-            phi += TWO_PI
-    return x, y, phi
+    return x, y, wrap_angle(wrap_angle(t1) - t0)
 
 
 @njit(cache=True, inline="always")
 def _valid(x0, y0, t0, x1, y1, t1, radius):
-    """All inputs finite and the radius positive (the Python layer explains a failure)."""
-    return (
-        math.isfinite(x0 + y0 + t0 + x1 + y1 + t1) and math.isfinite(radius) and radius > 0.0
-    )
+    """All inputs inside :mod:`rs_ompl.rs.domain` (the Python layer explains a failure)."""
+    if not (MIN_RADIUS <= radius <= MAX_RADIUS):  # also rejects NaN
+        return False
+    if not (abs(x0) <= MAX_ABS_COORD and abs(y0) <= MAX_ABS_COORD and abs(x1) <= MAX_ABS_COORD
+            and abs(y1) <= MAX_ABS_COORD and abs(t0) <= MAX_ABS_YAW and abs(t1) <= MAX_ABS_YAW):
+        return False
+    return math.hypot(x1 - x0, y1 - y0) <= MAX_REACH * radius
 
 
-_SCALAR_SIG = "(float64, float64, float64, float64, float64, float64, float64)"
+_SCALAR_SIG = "(float64, float64, float64, float64, float64, float64, float64"
+
+
+@njit(cache=True, inline="always")
+def _from_goal(x0, y0, t0, x1, y1, t1):
+    """Whether a pair is solved from its goal: the smaller pose (x, then y, then wrapped yaw)
+    is always the one solved from, so ``(a, b)`` and ``(b, a)`` are one and the same
+    computation, and where two words tie both directions pick the same curve."""
+    if x1 != x0:
+        return x1 < x0
+    if y1 != y0:
+        return y1 < y0
+    return wrap_angle(t1) < wrap_angle(t0)
 
 
 @njit("Tuple((int64, int64, float64, float64, float64, float64, float64, float64, int64,"
-      " float64))" + _SCALAR_SIG, cache=True)
-def solve(x0, y0, t0, x1, y1, t1, radius):
-    """Full solve of one pair: ``(type, code, length, l0..l4, evaluated, phi_q1)``, unit radius.
+      " float64, boolean))" + _SCALAR_SIG + ", boolean)", cache=True)
+def solve(x0, y0, t0, x1, y1, t1, radius, canonical):
+    """Full solve: ``(type, code, length, l0..l4, evaluated, phi_q1, from_goal)``, unit radius.
 
-    ``type`` is 0 when an input is not finite or the radius not positive.
+    ``type`` is 0 when an input is outside the domain (:mod:`rs_ompl.rs.domain`). With
+    ``from_goal`` the word was solved from the goal to the start (see :func:`_from_goal`) and
+    must be driven in reverse; ``canonical=False`` always solves from the start (the paper's
+    procedure as posed, for explanations).
     """
     if not _valid(x0, y0, t0, x1, y1, t1, radius):
-        return 0, 0, math.nan, 0.0, 0.0, 0.0, 0.0, 0.0, 0, math.nan
+        return 0, 0, math.nan, 0.0, 0.0, 0.0, 0.0, 0.0, 0, math.nan, False
+    flip = canonical and _from_goal(x0, y0, t0, x1, y1, t1)
+    if flip:
+        x0, y0, t0, x1, y1, t1 = x1, y1, t1, x0, y0, t0
     x, y, phi = _relative(x0, y0, t0, x1, y1, t1, radius)
-    qx, qy, qphi, code, sp, cp = reduce_to_q1(x, y, phi)
-    k, length, l0, l1, l2, l3, l4, n = solve_q1(qx, qy, qphi, sp, cp)
-    return k, code, length, l0, l1, l2, l3, l4, n, qphi
+    qx, qy, qphi, code, hs, hc = reduce_to_q1(x, y, phi)
+    k, length, l0, l1, l2, l3, l4, n = solve_q1(qx, qy, qphi, hs, hc)
+    return k, code, length, l0, l1, l2, l3, l4, n, qphi, flip
 
 
-@njit("float64" + _SCALAR_SIG, cache=True)
-def distance_one(x0, y0, t0, x1, y1, t1, radius):
-    """The optimal length in metres of one pair; NaN when an input is invalid."""
+@njit("float64" + _SCALAR_SIG + ", boolean)", cache=True)
+def distance_one(x0, y0, t0, x1, y1, t1, radius, lemma8=True):
+    """The optimal length in metres of one pair; NaN when an input is outside the domain.
+
+    ``lemma8=False`` searches every valid type (for timing the early exit)."""
     if not _valid(x0, y0, t0, x1, y1, t1, radius):
         return math.nan
+    if _from_goal(x0, y0, t0, x1, y1, t1):
+        x0, y0, t0, x1, y1, t1 = x1, y1, t1, x0, y0, t0
     x, y, phi = _relative(x0, y0, t0, x1, y1, t1, radius)
-    qx, qy, qphi, _, sp, cp = reduce_to_q1(x, y, phi)
-    return solve_q1(qx, qy, qphi, sp, cp)[1] * radius
+    qx, qy, qphi, _, hs, hc = reduce_to_q1(x, y, phi)
+    return solve_q1(qx, qy, qphi, hs, hc, lemma8)[1] * radius
 
 
 @njit(cache=True, parallel=True)
-def distance_many(starts, goals, radius):
-    """Optimal lengths in metres of broadcast ``(N, 3)`` start and goal arrays (rows 1 or N)."""
-    n = max(starts.shape[0], goals.shape[0])
+def distance_many(starts, goals, radius, n, lemma8=True):
+    """Optimal lengths in metres of ``n`` pairs of ``(K, 3)`` start and goal rows (K = 1 or n)."""
     si = 1 if starts.shape[0] > 1 else 0
     gi = 1 if goals.shape[0] > 1 else 0
     out = np.empty(n)
     for i in prange(n):
         a = starts[i * si]
         b = goals[i * gi]
-        out[i] = distance_one(a[0], a[1], a[2], b[0], b[1], b[2], radius)
+        out[i] = distance_one(a[0], a[1], a[2], b[0], b[1], b[2], radius, lemma8)
+    return out
+
+
+@njit(cache=True, parallel=True)
+def word_keys_many(starts, goals, radius, n):
+    """The optimal word of ``n`` pairs of ``(K, 3)`` rows (K = 1 or n) as packed keys:
+    ``16 type + 2 code + from_goal`` (see :func:`solve`); -1 outside the domain."""
+    si = 1 if starts.shape[0] > 1 else 0
+    gi = 1 if goals.shape[0] > 1 else 0
+    out = np.empty(n, np.int64)
+    for i in prange(n):
+        a = starts[i * si]
+        b = goals[i * gi]
+        r = solve(a[0], a[1], a[2], b[0], b[1], b[2], radius, True)
+        out[i] = 16 * r[0] + 2 * r[1] + (1 if r[10] else 0) if r[0] > 0 else -1
     return out
