@@ -98,3 +98,41 @@ def test_optimal_words_match_shortest_path():
     assert words.shape == (300,)
     for g, w in zip(goals, words, strict=True):
         assert w == rs_ompl.shortest_path((0.5, -1.0, 0.3), g, 1.4).word
+
+
+def test_equation_12_example_1():
+    # From the goal alone: (12) on Example 1's Q1- goal has one root passing the sign rule.
+    from rs_ompl.rs.paper import switching_parameters
+
+    (theta0, psi_s), = switching_parameters(4.0, 3.0, -1.0)
+    assert theta0 == pytest.approx(2.4285, abs=5e-5) and psi_s == pytest.approx(-0.34582, abs=5e-6)
+    start = (math.sin(-theta0), math.cos(-theta0), psi_s)  # (10) at t = 0
+    psi_f = psi_s - math.cos(theta0) * 4.0 - math.sin(theta0) * 3.0  # (11): psi affine in p
+    final = (math.sin(-1.0 - theta0), math.cos(-1.0 - theta0), psi_f)
+    for got, printed in zip(start + final, (-0.6542, -0.7563, -0.3458, 0.2830, -0.9591, 0.71701),
+                            strict=True):
+        assert got == pytest.approx(printed, abs=5e-5)
+    stats = rs_ompl.solve_stats((0, 0, 0), (-4, 3, 1))
+    assert (stats.theta0, stats.psi_s) == (theta0, psi_s)
+
+
+def test_equation_12_roots_contain_the_certificate():
+    # Two independent routes to (theta0, psi_s): (12) from the goal, the certificate from the
+    # optimal path. For every beta = pi/2 optimum the certificate's pair is a root of (12).
+    from rs_ompl.rs.paper import switching_parameters
+    from rs_ompl.rs.symmetry import reduce_to_q1
+
+    rng = np.random.default_rng(8)
+    checked = 0
+    for x, y, th in np.column_stack([rng.uniform(-8, 8, (1500, 2)),
+                                     rng.uniform(-math.pi, math.pi, 1500)]):
+        qx, qy, qth = reduce_to_q1(x, y, th)[:3]
+        path, stats = rs_ompl.shortest_path((0, 0, 0), (qx, qy, qth), explain=True)
+        if stats.case != "beta = pi/2":
+            continue
+        cert = rs_ompl.certify(path)
+        roots = switching_parameters(qx, qy, qth)
+        assert any(abs(math.remainder(t - cert.theta0, 2 * math.pi)) < 1e-7
+                   and abs(p - cert.psi_s) < 1e-7 for t, p in roots), (qx, qy, qth)
+        checked += 1
+    assert checked > 1000

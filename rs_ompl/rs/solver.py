@@ -12,8 +12,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import geometric as geo
+from .paper import switching_parameters
 from .path import Path, Segment, normalize_angle
-from .symmetry import apply_transform, transform_name
+from .symmetry import apply_transform, reduce_to_q1, transform_name
 from .validate import as_pose, as_pose_array, as_radius, check_reach
 
 
@@ -38,7 +39,8 @@ class SolveStats:
     Table III type in the paper's notation; ``transform``: the Table II transform, e.g.
     ``"-(lr(w))"``; ``theta_q1``: theta of the goal after Step 1 (radians); ``candidates``: the
     number of Table III types evaluated. For the beta = pi/2 case, ``theta0`` and ``psi_s`` are
-    the switching-vector parameters of equation (12) (radians, unit radius), else ``None``.
+    the switching-vector parameters solved from equation (12) (:mod:`rs_ompl.rs.paper`;
+    radians, unit radius), else ``None``.
     """
 
     case: str
@@ -84,17 +86,26 @@ def shortest_path(start, goal, turning_radius: float = 1.0, explain: bool = Fals
         return path
     theta0 = psi_s = None
     if geo.CASES[k] == "beta = pi/2":
-        # The S piece runs along theta0 - pi/2 (omega rests on the negative phi axis), and by
-        # (6) at t = 0 with lambda0 = 1, |psi_s| = 1 - |sin theta0|, its sign fixing v_s = -sign.
-        heading_s = {1: lengths[0], 2: -lengths[0], 3: lengths[0], 4: -lengths[0],
-                     5: lengths[0] + 0.5 * math.pi}[k]
-        theta0 = normalize_angle(heading_s + 0.5 * math.pi)
-        first = geo.PATTERNS[k][0]
-        v_s = (1 if first[0] == "L" else -1) * first[1]
-        psi_s = -v_s * (1.0 - abs(math.sin(theta0)))
+        theta0, psi_s = _equation_12(path, k, lengths)
     stats = SolveStats(geo.CASES[k], geo.PAPER_WORDS[k], k, transform_name(code), qphi, n,
                        theta0, psi_s)
     return path, stats
+
+
+def _equation_12(path: Path, k: int, lengths) -> tuple[float, float]:
+    """``(theta0, psi_s)`` of a beta = pi/2 query from equation (12) on its Q1- goal.
+
+    (12) can have several roots that pass the paper's sign rule (one in Example 1); the one
+    reported is the root whose S piece direction, ``theta0 - pi/2``, is the solved path's.
+    """
+    x0, y0, t0 = path.start
+    x, y, phi = geo._relative(x0, y0, t0, *path.goal, path.turning_radius)
+    qx, qy, qphi = reduce_to_q1(x, y, phi)[:3]
+    heading_s = {1: lengths[0], 2: -lengths[0], 3: lengths[0], 4: -lengths[0],
+                 5: lengths[0] + 0.5 * math.pi}[k]  # in Q1-, the S piece's heading
+    roots = switching_parameters(qx, qy, qphi)
+    return min(roots, key=lambda r: abs(math.remainder(r[0] - 0.5 * math.pi - heading_s,
+                                                       2.0 * math.pi)))
 
 
 def solve_stats(start, goal, turning_radius: float = 1.0) -> SolveStats:
