@@ -32,6 +32,10 @@ def _cmd_path(args: argparse.Namespace) -> int:
 
     check_output_file("--plot", args.plot)
     check_output_file("--switching", args.switching)
+    if args.plot or args.switching:
+        from .viz import require_matplotlib
+
+        require_matplotlib()
     start = (args.X0, args.Y0, args.YAW0)
     goal = (args.X1, args.Y1, args.YAW1)
     path, stats = shortest_path(start, goal, args.radius, explain=True)
@@ -132,6 +136,10 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
     for option in ("--json", "--plot", "--gif"):
         check_output_file(option, getattr(args, option[2:]))
+    if args.plot or args.gif:
+        from .viz import require_matplotlib
+
+        require_matplotlib()
     scene = _load_plan_scene(args)
     print(f"planning {scene.name} with {args.planner} on the {args.space} space for "
           f"{args.time} s ...", file=sys.stderr, flush=True)
@@ -264,8 +272,14 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def run() -> None:
-    """Console-script entry point: exit with the status of :func:`main`."""
-    sys.exit(main())
+    """Console-script entry point: exit with the status of :func:`main`; output closed early
+    (``rs-ompl scenes | head``) ends quietly with status 141, as a shell tool's SIGPIPE."""
+    try:
+        code = main()
+        sys.stdout.flush()
+    except BrokenPipeError:
+        code = 141
+    sys.exit(code)
 
 
 if __name__ == "__main__":  # pragma: no cover

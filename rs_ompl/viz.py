@@ -15,14 +15,21 @@ FORWARD_COLOUR = "tab:blue"
 BACKWARD_COLOUR = "tab:red"
 
 
+def require_matplotlib() -> None:
+    """RuntimeError with the install hint when matplotlib (the ``plot`` extra) is missing."""
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        raise RuntimeError("plotting needs matplotlib: pip install 'rs_ompl[plot]'") from None
+
+
 def subplots(*args, figsize=(7, 6), **kwargs):
     """A matplotlib ``Figure`` and its axes, without pyplot: no backend is switched and no
     global figure is left open (``plt.show()`` in a notebook keeps working). Saving picks the
     writer from the file name."""
-    try:
-        from matplotlib.figure import Figure
-    except ImportError as exc:  # pragma: no cover - depends on the environment
-        raise RuntimeError("plotting needs matplotlib: pip install 'rs_ompl[plot]'") from exc
+    require_matplotlib()
+    from matplotlib.figure import Figure
+
     fig = Figure(figsize=figsize)
     return fig, fig.subplots(*args, **kwargs)
 
@@ -126,6 +133,7 @@ def plot_plan(scene, result, filename: str, footprints: int = 12,
               show_tree: bool = False) -> None:
     """Write a PNG of a scene and a plan: path, gears, cusps, footprints along the way;
     ``show_tree``: also the tight-end stage's manoeuvre trees."""
+    require_matplotlib()
     from matplotlib.patches import Polygon
 
     fig, ax = subplots(figsize=(9, 7))
@@ -156,6 +164,7 @@ def animate_plan(scene, result, filename: str, frames: int = 80, fps: int = 15) 
     """Write a GIF of the car driving the planned path."""
     if not result.solved:
         raise ValueError("cannot animate an unsolved plan")
+    require_matplotlib()
     from matplotlib.animation import FuncAnimation, PillowWriter
     from matplotlib.patches import Polygon
 

@@ -10,7 +10,7 @@ import numpy as np
 from .rs.certificate import certify
 from .rs.path import Path
 from .rs.solver import optimal_words
-from .viz import draw_paths, subplots
+from .viz import draw_paths, require_matplotlib, subplots
 
 
 def plot_switching(path: Path, filename: str) -> None:
@@ -67,6 +67,7 @@ def plot_synthesis(theta: float, filename: str, radius: float = 1.0, extent: flo
     """The optimal word for every goal ``(x, y, theta)`` of a ``grid`` x ``grid`` square of
     half-width ``extent`` (metres) from the origin, heading 0, one colour per word, with the
     lines Delta_theta and Delta_perp_theta and the quadrants Q1..Q4 of Table II."""
+    require_matplotlib()
     from matplotlib import colormaps
     from matplotlib.patches import Rectangle
 

@@ -101,3 +101,22 @@ def test_plotting_leaves_pyplot_alone(tmp_path):
                           timeout=300, cwd=ROOT)
     assert proc.stdout.strip().splitlines()[-1] == "False", proc.stderr
     assert (tmp_path / "p.png").stat().st_size > 1000
+
+
+def test_missing_matplotlib_is_a_clear_error_before_planning(capsys, monkeypatch, tmp_path):
+    monkeypatch.setitem(sys.modules, "matplotlib", None)  # import matplotlib -> ImportError
+    assert main(["plan", "three-point-turn", "--plot", str(tmp_path / "p.png")]) == 2
+    err = capsys.readouterr().err
+    assert "pip install 'rs_ompl[plot]'" in err and "planning" not in err
+    assert main(["bench", "planners", "--scenes", "three-point-turn", "--out",
+                 str(tmp_path / "b")]) == 2
+    assert "--no-report" in capsys.readouterr().err
+
+
+def test_closed_output_pipe_ends_quietly():
+    proc = subprocess.Popen([sys.executable, "-m", "rs_ompl.cli", "scenes"], cwd=ROOT,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc.stdout.close()  # before it writes: every write meets a closed pipe
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=120) == 141, err
+    assert "Traceback" not in err and "Exception ignored" not in err

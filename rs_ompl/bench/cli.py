@@ -89,6 +89,13 @@ def cmd_planners(args: argparse.Namespace) -> int:
     if not runs:
         raise ValueError("nothing to run: give at least one scene, planner and space")
     out = check_out_folder(args.out)
+    if not args.no_report:
+        from ..viz import require_matplotlib
+
+        try:
+            require_matplotlib()
+        except RuntimeError as exc:
+            raise RuntimeError(f"{exc}, or run with --no-report") from None
     specs = make_specs([str(Path(s).resolve()) for s in scenes], args.planners, args.spaces,
                        args.seeds, args.time)
     dropped = runs - len(specs)
