@@ -136,3 +136,32 @@ def test_equation_12_roots_contain_the_certificate():
                    and abs(p - cert.psi_s) < 1e-7 for t, p in roots), (qx, qy, qth)
         checked += 1
     assert checked > 1000
+
+
+def test_section_iv_beta_half_pi_example_1():
+    from rs_ompl.rs.paper import beta_half_pi_paths
+
+    (pieces,) = beta_half_pi_paths(4.0, 3.0, -1.0)
+    # a = 0.8577, sigma = 3.0885, then R+pi/2 R-b with b = 0.28691 (paper's notation).
+    assert [(u, v) for u, v, _ in pieces] == [(1, 1), (1, 0), (1, -1), (-1, -1)]
+    for (_, _, got), printed in zip(pieces, (0.8577, 3.0885, math.pi / 2, 0.28691), strict=True):
+        assert got == pytest.approx(printed, abs=5e-5)
+
+
+def test_section_iv_beta_half_pi_matches_the_kernel():
+    from rs_ompl.rs.paper import beta_half_pi_paths
+    from rs_ompl.rs.symmetry import reduce_to_q1
+
+    rng = np.random.default_rng(9)
+    checked = 0
+    for x, y, th in np.column_stack([rng.uniform(-8, 8, (1500, 2)),
+                                     rng.uniform(-math.pi, math.pi, 1500)]):
+        qx, qy, qth = reduce_to_q1(x, y, th)[:3]
+        path, stats = rs_ompl.shortest_path((0, 0, 0), (qx, qy, qth), explain=True)
+        if stats.case != "beta = pi/2":
+            continue
+        found = beta_half_pi_paths(qx, qy, qth)
+        assert len(found) == 1, (qx, qy, qth)  # feasibility leaves one root of (12)
+        assert sum(p[2] for p in found[0]) == pytest.approx(path.length, abs=1e-9)
+        checked += 1
+    assert checked > 1000

@@ -54,3 +54,64 @@ def switching_parameters(x: float, y: float, theta: float) -> list[tuple[float, 
                     if not any(abs(t0 - o[0]) < 1e-9 for o in out):
                         out.append((t0, psi))
     return out
+
+
+def _part(turn: float, u_first: int, v: int, to_s: bool) -> list[tuple[int, int, float]]:
+    """The arcs ``(u, v, length)`` that turn ``omega`` by ``turn`` (Step 3): one arc, or, past
+    a quarter turn, the rest of it and a quarter with ``u`` flipped where ``omega`` crosses the
+    chi axis. ``to_s``: the part runs into the S piece (else out of it)."""
+    if turn <= 0.5 * math.pi:
+        return [(u_first, v, turn)]
+    if to_s:
+        return [(u_first, v, turn - 0.5 * math.pi), (-u_first, v, 0.5 * math.pi)]
+    return [(u_first, v, 0.5 * math.pi), (-u_first, v, turn - 0.5 * math.pi)]
+
+
+def _drive(pose, parts, sign=1.0):
+    """Integrate ``(u, v, length)`` pieces from ``pose`` (``sign=-1``: backwards in time)."""
+    x, y, h = pose
+    for u, v, length in parts:
+        t = sign * length
+        if v == 0:
+            x, y = x + u * t * math.cos(h), y + u * t * math.sin(h)
+        else:
+            h1 = h + v * t
+            x, y, h = x + u * v * (math.sin(h1) - math.sin(h)), \
+                y - u * v * (math.cos(h1) - math.cos(h)), h1
+    return x, y, h
+
+
+def beta_half_pi_paths(x: float, y: float, theta: float) -> list[list[tuple[int, int, float]]]:
+    """Section IV, case beta = pi/2, Steps 1-4 on a Q1- goal: for each root of (12), the
+    controls of (5) at both ends from the switching vectors (10), (11), the arcs a-hat, b-hat
+    (Step 3) and the straight piece sigma between C1 and C2 (Step 4). Returns the feasible
+    trajectories as ``(u, v, length)`` pieces in the paper's notation (``u`` the gear, ``v`` the
+    angular velocity); by Lemma 8 (``psi_f >= 0`` holds by (12)) each is optimal."""
+    out = []
+    for theta0, psi_s in switching_parameters(x, y, theta):
+        u_s = 1 if math.sin(theta0) > 0 else -1  # u = -sign(phi_s), phi_s = sin(-theta0)
+        v_s = -1 if psi_s > 0 else 1  # v = -sign(psi_s)
+        psi_f = psi_s - math.cos(theta0) * x - math.sin(theta0) * y  # (11)
+        u_f = -1 if math.sin(theta - theta0) > 0 else 1
+        v_f = -1 if psi_f > 0 else 1
+        # Step 3. The paper's a-hat = ||theta0| - pi/2| (b-hat alike) is the turn of omega from
+        # the start vector to the negative phi axis when it turns the short way; when it must
+        # turn the long way (type 5, both ends past a quarter turn) it is pi - a-hat. The turn
+        # at the rate v_s, which is what the trajectory needs, covers both (docs/solver.md).
+        h_s = theta0 - 0.5 * math.pi  # omega on the negative phi axis along S
+        a_hat = (v_s * h_s) % (2.0 * math.pi)
+        b_hat = (v_f * (theta - h_s)) % (2.0 * math.pi)
+        first = _part(a_hat, u_s, v_s, True)
+        last = _part(b_hat, 1, v_f, False) if b_hat > 0.5 * math.pi or u_f == 1 else None
+        if last is None or last[-1][0] != u_f or first[-1][0] != 1:
+            continue  # the controls of (5) at the ends do not chain through u = 1 on S
+        c1 = _drive((0.0, 0.0, 0.0), first)
+        c2 = _drive((x, y, theta), last[::-1], -1.0)
+        dx, dy = c2[0] - c1[0], c2[1] - c1[1]
+        sigma = dx * math.cos(h_s) + dy * math.sin(h_s)
+        aligned = abs(-dx * math.sin(h_s) + dy * math.cos(h_s)) <= 1e-9 * (1.0 + abs(sigma))
+        turns = abs(math.remainder(c1[2] - h_s, 2 * math.pi)) + abs(
+            math.remainder(c2[2] - h_s, 2 * math.pi))
+        if sigma >= -1e-12 and aligned and turns <= 1e-9:
+            out.append([*first, (1, 0, max(sigma, 0.0)), *last])
+    return out
