@@ -1,16 +1,19 @@
-"""Section IV's procedure for beta = pi/2 (rs_ompl.rs.paper) against the fast kernel.
+"""Section IV's procedure as written (rs_ompl.rs.paper) against the fast kernel.
 
-    python benchmarks/paper_procedure.py [--goals 1000000] [--seed 0] [--out verify-results]
+    python benchmarks/paper_procedure.py [--pairs 1000000] [--seed 0] [--out verify-results]
 
-Random Q1- goals (positions in [-8, 8]^2 before Table II, any heading); for those whose
-optimum the kernel finds in the case beta = pi/2: how often the procedure (equation (12),
-the controls of (5), Step 3's arcs, Step 4's sigma, feasibility) returns exactly one feasible
-trajectory, and the largest length difference to the kernel. Writes OUT/paper_procedure.json.
+Random pairs (positions within 0.7 to 8 radii, any headings, random starts):
+``rs_ompl.rs.paper.shortest_path_as_written`` (Table II, then beta = pi/2 by (12) and Steps
+2-4 with Lemma 8, (13) with its ranges, the CCCC types, (14), Table II back) against
+``rs_ompl.shortest_path``: length differences, ends by the path model, which claim of
+Section IV decided, and how often (12) and feasibility left more than one trajectory.
+Writes OUT/paper_procedure.json.
 """
 
 from __future__ import annotations
 
 import argparse
+import collections
 import json
 import math
 import os
@@ -18,40 +21,49 @@ import os
 import numpy as np
 
 import rs_ompl
-from rs_ompl.rs.paper import beta_half_pi_paths
+from rs_ompl.rs.paper import shortest_path_as_written, solve_q1_as_written
 from rs_ompl.rs.symmetry import reduce_to_q1
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--goals", type=int, default=1_000_000)
+    ap.add_argument("--pairs", type=int, default=1_000_000)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", default="verify-results", help="output folder")
     args = ap.parse_args()
     rng = np.random.default_rng(args.seed)
-    goals = np.column_stack([rng.uniform(-8, 8, (args.goals, 2)),
-                             rng.uniform(-math.pi, math.pi, args.goals)])
-    row = {"goals": args.goals, "beta_half_pi": 0, "one_feasible": 0, "none": 0, "several": 0,
-           "max_length_difference": 0.0}
-    for i, (x, y, th) in enumerate(goals):
-        qx, qy, qth = reduce_to_q1(x, y, th)[:3]
-        path, stats = rs_ompl.shortest_path((0, 0, 0), (qx, qy, qth), explain=True)
-        if stats.case != "beta = pi/2":
-            continue
-        row["beta_half_pi"] += 1
-        found = beta_half_pi_paths(qx, qy, qth)
-        key = "none" if not found else ("one_feasible" if len(found) == 1 else "several")
-        row[key] += 1
-        for pieces in found:
-            diff = abs(sum(p[2] for p in pieces) - path.length)
-            row["max_length_difference"] = max(row["max_length_difference"], diff)
-        if (i + 1) % 50000 == 0:
-            print(f"\r{i + 1}/{args.goals}", end="", flush=True)
+    claims = collections.Counter()
+    row = {"pairs": args.pairs, "length_disagreements_1e-9": 0, "max_length_difference": 0.0,
+           "max_end_error": 0.0}
+    for i in range(args.pairs):
+        scale = (0.7, 2.0, 8.0)[i % 3]
+        a = (*rng.uniform(-scale, scale, 2), rng.uniform(-math.pi, math.pi))
+        b = (*rng.uniform(-scale, scale, 2), rng.uniform(-math.pi, math.pi))
+        ours = rs_ompl.shortest_path(a, b)
+        paper = shortest_path_as_written(a, b)
+        diff = abs(paper.length - ours.length)
+        row["max_length_difference"] = max(row["max_length_difference"], diff)
+        row["length_disagreements_1e-9"] += diff > 1e-9 * max(1.0, ours.length)
+        ex, ey, eh = paper.end
+        row["max_end_error"] = max(row["max_end_error"], math.hypot(ex - b[0], ey - b[1]),
+                                   abs(math.remainder(eh - b[2], 2 * math.pi)))
+        claims[_claim(a, b)] += 1
+        if (i + 1) % 20000 == 0:
+            print(f"\r{i + 1}/{args.pairs}", end="", flush=True)
     print()
+    row["claims"] = dict(claims)
     print(json.dumps(row, indent=2))
     os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, "paper_procedure.json"), "w") as fh:
         json.dump(row, fh, indent=2)
+
+
+def _claim(a, b) -> str:
+    from rs_ompl.rs import geometric as geo
+
+    x, y, phi = geo._relative(*a, *b, 1.0)
+    qx, qy, qphi = reduce_to_q1(x, y, phi)[:3]
+    return solve_q1_as_written(qx, qy, qphi)[0]
 
 
 if __name__ == "__main__":

@@ -165,3 +165,17 @@ def test_section_iv_beta_half_pi_matches_the_kernel():
         assert sum(p[2] for p in found[0]) == pytest.approx(path.length, abs=1e-9)
         checked += 1
     assert checked > 1000
+
+
+def test_section_iv_as_written_matches_the_kernel():
+    from rs_ompl.rs.paper import shortest_path_as_written
+
+    rng = np.random.default_rng(10)
+    for scale in (0.7, 2.0, 8.0):
+        starts, goals = random_pairs(rng, 300, scale)
+        for a, b in zip(starts, goals, strict=True):
+            paper = shortest_path_as_written(a, b, 1.3)
+            ours = rs_ompl.shortest_path(a, b, 1.3)
+            assert paper.length == pytest.approx(ours.length, abs=1e-9)
+            assert math.dist(paper.end[:2], b[:2]) < 1e-9
+            assert rs_ompl.certify(paper).holds

@@ -115,3 +115,72 @@ def beta_half_pi_paths(x: float, y: float, theta: float) -> list[list[tuple[int,
         if sigma >= -1e-12 and aligned and turns <= 1e-9:
             out.append([*first, (1, 0, max(sigma, 0.0)), *last])
     return out
+
+
+def solve_q1_as_written(x: float, y: float, theta: float):
+    """Section IV's Step 2 for a Q1- goal, case by case as the paper orders its claims.
+
+    1. beta = pi/2: :func:`beta_half_pi_paths`; a feasible one is optimal (Lemma 8).
+    2. beta in (0, pi/2): ``L+a R+beta R-b`` (paper's notation) from (13), optimal when its
+       parameters lie in the ranges after (13): ``beta in [|theta|/2, pi/2]`` and
+       ``max(|theta| - beta, 0) <= b <= min(|theta|, beta)``; else, for ``theta`` in
+       ``[-2pi/3, 0]``, ``L+a R+beta R-beta L-b``, and for ``theta`` in ``[-pi/3, 0]`` also
+       ``L-a L+beta R+beta R-b``, the shorter one that is feasible with every arc within the
+       sufficient family's pi/2 (the paper leaves this range implicit).
+    3. kappa = 0: ``R+a R-b R+c`` from (14).
+
+    (13) and (14) are solved by the kernel's closed forms (types 6 to 9 of
+    :mod:`rs_ompl.rs.geometric`). Returns ``(type id, length, pieces)``, lengths at unit
+    radius, or ``None`` where no claim applies.
+    """
+    from . import geometric as geo
+
+    found = beta_half_pi_paths(x, y, theta)
+    if found:
+        pieces = found[0]
+        return "beta = pi/2", sum(p[2] for p in pieces), pieces
+    hs, hc = math.sin(0.5 * theta), math.cos(0.5 * theta)
+    v = geo._centre_vectors(x, y, hs, hc)
+    t6 = geo._candidate(6, v, theta, math.inf)
+    if t6[0] < math.inf:
+        beta, b = t6[2], t6[3]
+        if (abs(theta) / 2 - 1e-12 <= beta <= 0.5 * math.pi + 1e-12
+                and max(abs(theta) - beta, 0.0) - 1e-12 <= b <= min(abs(theta), beta) + 1e-12):
+            return "(13)", t6[0], t6[1:]
+    best = None
+    for k, lo in ((7, -2.0 * math.pi / 3.0), (8, -math.pi / 3.0)):
+        if theta >= lo:
+            cand = geo._candidate(k, v, theta, math.inf)
+            in_family = max(cand[1:5]) <= 0.5 * math.pi + 1e-12  # the family's pi/2 bound
+            if cand[0] < math.inf and in_family and (best is None or cand[0] < best[1]):
+                best = (f"type {k}", cand[0], cand[1:])
+    if best is not None:
+        return best
+    t9 = geo._candidate(9, v, theta, math.inf)
+    return ("(14)", t9[0], t9[1:]) if t9[0] < math.inf else None
+
+
+def shortest_path_as_written(start, goal, turning_radius: float = 1.0):
+    """The optimal path by Section IV as written: Step 1 (Table II into Q1-), Step 2
+    (:func:`solve_q1_as_written`), Step 3 (Table II back). Same conventions as
+    :func:`rs_ompl.shortest_path`; pure Python, for reference and explanation."""
+    from . import geometric as geo
+    from .path import Path, Segment, normalize_angle
+    from .symmetry import apply_transform, reduce_to_q1
+    from .validate import as_pose, as_radius, check_reach
+
+    a, b = as_pose(start, "start"), as_pose(goal, "goal")
+    r = as_radius(turning_radius)
+    check_reach(a, b, r)
+    x, y, phi = geo._relative(*a, *b, r)
+    qx, qy, qphi, code = reduce_to_q1(x, y, phi)[:4]
+    case, _, pieces = solve_q1_as_written(qx, qy, qphi)
+    if case == "beta = pi/2":
+        segs = [Segment("S" if v == 0 else ("L" if u * v > 0 else "R"), u, length)
+                for u, v, length in pieces]
+    else:
+        k = {"(13)": 6, "type 7": 7, "type 8": 8, "(14)": 9}[case]
+        segs = [Segment(st, g, pieces[j]) for j, (st, g) in enumerate(geo.PATTERNS[k])]
+    segments = tuple(Segment(s.steer, s.gear, s.length * r) for s in apply_transform(segs, code))
+    return Path((a[0], a[1], normalize_angle(a[2])), (b[0], b[1], normalize_angle(b[2])), r,
+                segments)
