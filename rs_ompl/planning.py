@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .jsonsafe import dumps
-from .ompl_plugin.compat import ob, og, ou
+from .ompl_plugin.compat import ob, og, ou, to_ompl_yaw
 from .ompl_plugin.motion_validator import ReedsSheppMotionValidator
 from .ompl_plugin.planners import MAX_SEED, PLANNERS, RESOLUTION
 from .ompl_plugin.state_space import GeometricReedsSheppStateSpace
@@ -212,8 +212,7 @@ def _state(space, pose):
     s = ob.State(space)
     s().setX(float(pose[0]))
     s().setY(float(pose[1]))
-    yaw = float(pose[2])
-    s().setYaw(yaw - 2.0 * math.pi if yaw >= math.pi else yaw)
+    s().setYaw(to_ompl_yaw(float(pose[2])))
     return s
 
 

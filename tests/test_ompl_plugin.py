@@ -106,3 +106,15 @@ def test_bad_max_gap():
         rs_ompl.ReedsSheppMotionValidator(si, space, lambda p: -1, 0.0)
     with pytest.raises(ValueError, match="turning_radius"):
         rs_ompl.GeometricReedsSheppStateSpace(-1.0)
+
+
+def test_one_ompl_yaw_wrap():
+    """Our yaws are (-pi, pi], OMPL's SO(2) [-pi, pi): pi maps to -pi, all else unchanged."""
+    import math
+
+    from rs_ompl.ompl_plugin.compat import to_ompl_yaw
+
+    assert to_ompl_yaw(math.pi) == -math.pi
+    assert to_ompl_yaw(-math.pi) == -math.pi
+    assert to_ompl_yaw(math.nextafter(math.pi, 0.0)) == math.nextafter(math.pi, 0.0)
+    assert to_ompl_yaw(0.5) == 0.5

@@ -3,6 +3,8 @@ exit-crash cure (:mod:`rs_ompl.ompl_plugin.exit_cure`, also applied by ``import 
 
 from __future__ import annotations
 
+import math
+
 from .exit_cure import install
 
 install()
@@ -13,4 +15,10 @@ from ompl import util as ou  # noqa: E402
 
 ou.setLogLevel(ou.LOG_WARN)
 
-__all__ = ["ob", "og", "ou"]
+
+def to_ompl_yaw(yaw: float) -> float:
+    """A yaw in ``[-pi, pi]`` (ours: ``(-pi, pi]``) in OMPL's SO(2) range ``[-pi, pi)``."""
+    return yaw - 2.0 * math.pi if yaw >= math.pi else yaw
+
+
+__all__ = ["ob", "og", "ou", "to_ompl_yaw"]

@@ -15,7 +15,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .compat import ob
+from .compat import ob, to_ompl_yaw
 from .state_space import GeometricReedsSheppStateSpace
 
 
@@ -23,7 +23,7 @@ def _set_pose(state, pose) -> None:
     x, y, yaw = (float(v) for v in pose)
     state.setX(x)
     state.setY(y)
-    state.setYaw(yaw - 2.0 * math.pi if yaw >= math.pi else yaw)  # OMPL's SO(2): [-pi, pi)
+    state.setYaw(to_ompl_yaw(yaw))
 
 
 class ReedsSheppMotionValidator(ob.MotionValidator):

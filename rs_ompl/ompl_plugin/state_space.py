@@ -17,7 +17,7 @@ from ..rs.geometric import distance_one as _distance_kernel
 from ..rs.path import Path
 from ..rs.solver import shortest_path
 from ..rs.validate import as_radius
-from .compat import ob
+from .compat import ob, to_ompl_yaw
 
 
 class GeometricReedsSheppStateSpace(ob.SE2StateSpace):
@@ -105,8 +105,7 @@ class GeometricReedsSheppStateSpace(ob.SE2StateSpace):
         else:
             path = self.path(s1, s2)
             x, y, yaw = path.pose_at(t * path.length)
-            if yaw >= math.pi:  # OMPL's SO(2) range is [-pi, pi), ours (-pi, pi]
-                yaw -= 2.0 * math.pi
+            yaw = to_ompl_yaw(yaw)  # OMPL's SO(2) range is [-pi, pi), ours (-pi, pi]
             # Remember the rest of this curve from the new state: where words tie, a later
             # interpolation from it towards s2 continues along the same curve (OMPL's path
             # subdivision and sanityChecks rely on that) rather than another word as short.
