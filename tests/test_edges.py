@@ -66,6 +66,13 @@ def test_near_duplicates_never_loop():
         assert (ours >= np.maximum(chord, turn * radius) * (1 - 1e-12) - 1e-15 * radius).all()
 
 
+def test_no_negative_zero_lengths():
+    # "-0.000000" in the CLI: a wrapped arc of -0.0 must come out as 0.0.
+    for goal in ((1e-3, 0.0, 0.0), (-1e-3, 0.0, 0.0), (0.0, 0.0, 0.5), (5.0, 0.0, 0.0)):
+        for seg in rs_ompl.shortest_path((0.0, 0.0, 0.0), goal).segments:
+            assert math.copysign(1.0, seg.length) == 1.0, (goal, seg)
+
+
 def test_issue_examples():
     a, b = (10.14, 16.55, 0.023), (10.140002999206535, 16.550000068993917, 0.023)
     assert rs_ompl.distance(a, b, 3.0) == pytest.approx(3.0e-6, rel=1e-9)

@@ -113,7 +113,7 @@ def _wrap(a: float) -> float:
         a -= TWO_PI
     while a < -ANGLE_TOL:
         a += TWO_PI
-    return a if a >= 0.0 else 0.0
+    return a if a > 0.0 else 0.0  # also turns -0.0 into 0.0
 
 
 # Each candidate gets the vector D between the two circle centres it joins as d^2 = |D|^2 and
