@@ -2,13 +2,12 @@
 
 ``space="geometric"`` plans with :class:`GeometricReedsSheppStateSpace` (our metric and curves)
 and :class:`ReedsSheppMotionValidator`; ``space="ompl"`` plans with OMPL's built-in
-``ReedsSheppStateSpace`` and its own ``DiscreteMotionValidator`` at the same resolution, on the
-same world, validity checker, objective and planner settings, for comparison.
+``ReedsSheppStateSpace`` and the ``ReedsSheppMotionValidator`` OMPL installs for it, at the same
+resolution, on the same world, validity checker, objective and planner settings.
 """
 
 from __future__ import annotations
 
-import json
 import math
 import signal
 import threading
@@ -17,9 +16,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .ompl_plugin.compat import ob, og, ou
+from .jsonsafe import dumps
+from .ompl_plugin.compat import ob, og, ou, to_ompl_yaw
 from .ompl_plugin.motion_validator import ReedsSheppMotionValidator
-from .ompl_plugin.planners import PLANNERS, RESOLUTION
+from .ompl_plugin.planners import MAX_SEED, PLANNERS, RESOLUTION
 from .ompl_plugin.state_space import GeometricReedsSheppStateSpace
 from .rs.path import Path, Segment
 from .rs.solver import shortest_path
@@ -141,7 +141,8 @@ class PlanResult:
         }
 
     def to_json(self, step: float = 0.1) -> str:
-        return json.dumps(self.to_dict(step))
+        """Strict JSON (no ``Infinity``/``NaN``: an unsolved length is ``null``)."""
+        return dumps(self.to_dict(step))
 
 
 def _describe_invalid(world: World, pose, what: str) -> str | None:
@@ -211,8 +212,7 @@ def _state(space, pose):
     s = ob.State(space)
     s().setX(float(pose[0]))
     s().setY(float(pose[1]))
-    yaw = float(pose[2])
-    s().setYaw(yaw - 2.0 * math.pi if yaw >= math.pi else yaw)
+    s().setYaw(to_ompl_yaw(float(pose[2])))
     return s
 
 
@@ -270,8 +270,9 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
         raise ValueError(f"resolution must be a positive number of metres, got {resolution!r}")
     if grow_from not in GROW_FROM:
         raise ValueError(f"grow_from must be one of {GROW_FROM}, got {grow_from!r}")
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 1):
-        raise ValueError(f"seed must be a positive integer (OMPL's rule), got {seed!r}")
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int)
+                             or not 1 <= seed <= MAX_SEED):
+        raise ValueError(f"seed must be an integer in [1, 2**64 - 1] (OMPL's rule), got {seed!r}")
     check_sampling(scene, resolution)
     world = World(scene)  # the true footprint: problem checks and the final re-check
     planning_world = World(scene, padding=0.5 * resolution)  # conservative discrete checks

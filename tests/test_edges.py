@@ -66,6 +66,13 @@ def test_near_duplicates_never_loop():
         assert (ours >= np.maximum(chord, turn * radius) * (1 - 1e-12) - 1e-15 * radius).all()
 
 
+def test_no_negative_zero_lengths():
+    # "-0.000000" in the CLI: a wrapped arc of -0.0 must come out as 0.0.
+    for goal in ((1e-3, 0.0, 0.0), (-1e-3, 0.0, 0.0), (0.0, 0.0, 0.5), (5.0, 0.0, 0.0)):
+        for seg in rs_ompl.shortest_path((0.0, 0.0, 0.0), goal).segments:
+            assert math.copysign(1.0, seg.length) == 1.0, (goal, seg)
+
+
 def test_issue_examples():
     a, b = (10.14, 16.55, 0.023), (10.140002999206535, 16.550000068993917, 0.023)
     assert rs_ompl.distance(a, b, 3.0) == pytest.approx(3.0e-6, rel=1e-9)
@@ -186,17 +193,36 @@ TABLE_III = {1: (-math.pi / 2, 0), 2: (-math.pi, 0), 3: (-math.pi, 0), 4: (-math
 
 
 def test_candidates_are_the_table_iii_types_of_theta():
+    # Every valid type of Table III is evaluated, in the kernel's order, unless a beta = pi/2
+    # type that Lemma 8 proves optimal (free arcs within pi/2) ends the search early.
     rng = np.random.default_rng(5)
     starts, goals = random_pairs(rng, 400, 4.0)
-    seen = set()
+    seen, exits = set(), 0
     for s, g in zip(starts, goals, strict=True):
-        stats = rs_ompl.solve_stats(s, g)
+        path, stats = rs_ompl.shortest_path(s, g, explain=True)
         th = stats.theta_q1
         expected = sum(lo <= th <= hi for lo, hi in TABLE_III.values())
-        assert stats.candidates == expected, (th, stats.candidates, expected)
         assert TABLE_III[stats.type_id][0] <= th <= TABLE_III[stats.type_id][1]
+        arcs = [seg.length for seg in path.segments if seg.steer != "S"]
+        lemma8 = stats.case == "beta = pi/2" and arcs[0] <= math.pi / 2 and arcs[-1] <= math.pi / 2
+        if lemma8 and stats.candidates < expected:
+            exits += 1
+        else:
+            assert stats.candidates == expected, (th, stats.candidates, expected)
         seen.add(expected)
     assert seen == {5, 6, 7, 8}  # every theta band of Table III occurs
+    assert exits > 100  # and the early exit happens often
+
+
+def test_lemma8_exit_changes_no_length():
+    from rs_ompl.rs import geometric
+
+    rng = np.random.default_rng(6)
+    for scale in (0.5, 3.0, 40.0):
+        starts, goals = random_pairs(rng, 20000, scale)
+        fast = geometric.distance_many(starts, goals, 1.0, len(starts), True)
+        full = geometric.distance_many(starts, goals, 1.0, len(starts), False)
+        assert (fast == full).all()
 
 
 @pytest.mark.parametrize(
@@ -234,7 +260,8 @@ def test_inside_the_domain_ends_exactly(start, goal, radius):
     assert path.length >= chord * (1 - 1e-12)
     assert path.length == pytest.approx(rs_ompl.distance(start, goal, radius), rel=1e-12)
     scale = max(radius, chord, abs(goal[0]), abs(goal[1]))
-    assert mp_end_error(path) <= 1e-12 * scale
+    # From the poses as given (yaw 1e11 too), not the path's wrapped copies of them.
+    assert mp_end_error(path, start=start, goal=goal) <= 1e-12 * scale
 
 
 def test_batches_follow_numpy_broadcasting():

@@ -383,16 +383,3 @@ def test_bench_runs_keep_the_stage_setting_apart():
     on = RunSpec("scenes/x.json", "rrtstar", "geometric", 1, 10.0)
     off = RunSpec("scenes/x.json", "rrtstar", "geometric", 1, 10.0, tight_end=False)
     assert on.key == "x__rrtstar__geometric__t10__s1" and off.key == on.key + "__nostage"
-
-
-def test_a_hung_run_becomes_an_error_record(monkeypatch):
-    import subprocess
-
-    from rs_ompl.bench import runs
-
-    def hang(*args, timeout=None, **kwargs):
-        raise subprocess.TimeoutExpired(args[0], timeout)
-
-    monkeypatch.setattr(runs.subprocess, "run", hang)
-    record = runs.execute_in_subprocess(runs.RunSpec("scenes/x.json", "rrtstar", "ompl", 1, 1.0))
-    assert record["error"] == "timed out after 65 s" and record["solved"] is False

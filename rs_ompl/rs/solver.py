@@ -12,8 +12,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import geometric as geo
+from .paper import switching_parameters
 from .path import Path, Segment, normalize_angle
-from .symmetry import apply_transform, transform_name
+from .symmetry import apply_transform, reduce_to_q1, transform_name
 from .validate import as_pose, as_pose_array, as_radius, check_reach
 
 
@@ -38,7 +39,8 @@ class SolveStats:
     Table III type in the paper's notation; ``transform``: the Table II transform, e.g.
     ``"-(lr(w))"``; ``theta_q1``: theta of the goal after Step 1 (radians); ``candidates``: the
     number of Table III types evaluated. For the beta = pi/2 case, ``theta0`` and ``psi_s`` are
-    the switching-vector parameters of equation (12) (radians, unit radius), else ``None``.
+    the switching-vector parameters solved from equation (12) (:mod:`rs_ompl.rs.paper`;
+    radians, unit radius), else ``None``.
     """
 
     case: str
@@ -59,10 +61,12 @@ def _solve(start, goal, turning_radius, canonical=True):
     k, code, _, l0, l1, l2, l3, l4, n, qphi, from_goal = geo.solve(
         x0, y0, t0, x1, y1, t1, r, canonical)
     lengths = (l0, l1, l2, l3, l4)
-    segments = tuple(Segment(st, g, lengths[j] * r) for st, g, j in _WORDS[k][code])
     a, b = (x0, y0, normalize_angle(t0)), (x1, y1, normalize_angle(t1))
-    # Solved from the goal (canonical order): that word, driven backwards, goes from a to b.
-    path = Path(b, a, r, segments).reversed() if from_goal else Path(a, b, r, segments)
+    if from_goal:  # solved from the goal (canonical order): drive that word backwards
+        segments = tuple(Segment(st, -g, lengths[j] * r) for st, g, j in _WORDS[k][code][::-1])
+    else:
+        segments = tuple(Segment(st, g, lengths[j] * r) for st, g, j in _WORDS[k][code])
+    path = Path(a, b, r, segments)
     return path, k, code, n, qphi, lengths
 
 
@@ -82,17 +86,26 @@ def shortest_path(start, goal, turning_radius: float = 1.0, explain: bool = Fals
         return path
     theta0 = psi_s = None
     if geo.CASES[k] == "beta = pi/2":
-        # The S piece runs along theta0 - pi/2 (omega rests on the negative phi axis), and by
-        # (6) at t = 0 with lambda0 = 1, |psi_s| = 1 - |sin theta0|, its sign fixing v_s = -sign.
-        heading_s = {1: lengths[0], 2: -lengths[0], 3: lengths[0], 4: -lengths[0],
-                     5: lengths[0] + 0.5 * math.pi}[k]
-        theta0 = normalize_angle(heading_s + 0.5 * math.pi)
-        first = geo.PATTERNS[k][0]
-        v_s = (1 if first[0] == "L" else -1) * first[1]
-        psi_s = -v_s * (1.0 - abs(math.sin(theta0)))
+        theta0, psi_s = _equation_12(path, k, lengths)
     stats = SolveStats(geo.CASES[k], geo.PAPER_WORDS[k], k, transform_name(code), qphi, n,
                        theta0, psi_s)
     return path, stats
+
+
+def _equation_12(path: Path, k: int, lengths) -> tuple[float, float]:
+    """``(theta0, psi_s)`` of a beta = pi/2 query from equation (12) on its Q1- goal.
+
+    (12) can have several roots that pass the paper's sign rule (one in Example 1); the one
+    reported is the root whose S piece direction, ``theta0 - pi/2``, is the solved path's.
+    """
+    x0, y0, t0 = path.start
+    x, y, phi = geo._relative(x0, y0, t0, *path.goal, path.turning_radius)
+    qx, qy, qphi = reduce_to_q1(x, y, phi)[:3]
+    heading_s = {1: lengths[0], 2: -lengths[0], 3: lengths[0], 4: -lengths[0],
+                 5: lengths[0] + 0.5 * math.pi}[k]  # in Q1-, the S piece's heading
+    roots = switching_parameters(qx, qy, qphi)
+    return min(roots, key=lambda r: abs(math.remainder(r[0] - 0.5 * math.pi - heading_s,
+                                                       2.0 * math.pi)))
 
 
 def solve_stats(start, goal, turning_radius: float = 1.0) -> SolveStats:
@@ -105,7 +118,7 @@ def distance(start, goal, turning_radius: float = 1.0) -> float:
     try:  # fast path: the kernel flags non-finite input with NaN, numba rejects non-numbers
         x0, y0, t0 = start
         x1, y1, t1 = goal
-        d = geo.distance_one(x0, y0, t0, x1, y1, t1, turning_radius)
+        d = geo.distance_one(x0, y0, t0, x1, y1, t1, turning_radius, True)
     except (TypeError, ValueError):
         d = math.nan
     if d == d and type(start) is not bytes and type(goal) is not bytes:  # noqa: E721
@@ -115,15 +128,32 @@ def distance(start, goal, turning_radius: float = 1.0) -> float:
     b = as_pose(goal, "goal")
     r = as_radius(turning_radius)
     check_reach(a, b, r)
-    return geo.distance_one(*a, *b, r)
+    return geo.distance_one(*a, *b, r, True)
 
 
-def distances(starts, goals, turning_radius: float = 1.0) -> np.ndarray:
-    """Shortest lengths (metres) between arrays of poses, broadcast by numpy's rules.
+def _word_of_key(key: int) -> str:
+    k, code, from_goal = key // 16, (key // 2) % 8, key % 2
+    steps = [(st, g) for st, g, _ in _WORDS[k][code]]
+    if from_goal:
+        steps = [(st, -g) for st, g in steps[::-1]]
+    return " ".join(f"{st}{'+' if g > 0 else '-'}" for st, g in steps)
 
-    ``starts`` and ``goals`` have shapes ``(..., 3)``; the result has their broadcast leading
-    shape (``(3,)`` with ``(N, 3)`` gives ``(N,)``, two ``(3,)`` give a 0-d array).
-    """
+
+def optimal_words(starts, goals, turning_radius: float = 1.0) -> np.ndarray:
+    """The optimal word (steering notation, e.g. ``"L+ S+ R+"``) for arrays of poses, broadcast
+    as in :func:`distances`; the batch kernel, about 0.2 us per pair."""
+    a, b, r, shape, flat_a, flat_b = _broadcast_pairs(starts, goals, turning_radius)
+    keys = geo.word_keys_many(flat_a, flat_b, r, math.prod(shape))
+    if (keys < 0).any():
+        i = int(np.argmax(keys < 0))
+        check_reach(flat_a[i * (len(flat_a) > 1)], flat_b[i * (len(flat_b) > 1)], r)
+    unique, inverse = np.unique(keys, return_inverse=True)
+    names = np.array([_word_of_key(int(k)) for k in unique], dtype=object)
+    return names[inverse].reshape(shape)
+
+
+def _broadcast_pairs(starts, goals, turning_radius):
+    """Validated inputs of a batch call and their flat ``(K, 3)`` rows (K = 1 or N)."""
     a = as_pose_array(starts, "starts")
     b = as_pose_array(goals, "goals")
     r = as_radius(turning_radius)
@@ -133,8 +163,16 @@ def distances(starts, goals, turning_radius: float = 1.0) -> np.ndarray:
         raise ValueError(
             f"starts and goals must broadcast: shapes {a.shape} and {b.shape}"
         ) from None
-    flat_a = _rows(a, shape)
-    flat_b = _rows(b, shape)
+    return a, b, r, shape, _rows(a, shape), _rows(b, shape)
+
+
+def distances(starts, goals, turning_radius: float = 1.0) -> np.ndarray:
+    """Shortest lengths (metres) between arrays of poses, broadcast by numpy's rules.
+
+    ``starts`` and ``goals`` have shapes ``(..., 3)``; the result has their broadcast leading
+    shape (``(3,)`` with ``(N, 3)`` gives ``(N,)``, two ``(3,)`` give a 0-d array).
+    """
+    a, b, r, shape, flat_a, flat_b = _broadcast_pairs(starts, goals, turning_radius)
     out = geo.distance_many(flat_a, flat_b, r, math.prod(shape))
     if np.isnan(out).any():  # only the reach can fail here: every pose was checked
         i = int(np.argmax(np.isnan(out)))
