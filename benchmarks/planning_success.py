@@ -34,7 +34,7 @@ def _rows(records: list[dict]) -> dict:
         key = (scene_name(r), r["space"], "on" if r.get("tight_end", True) else "off")
         row = table.setdefault(key, {"runs": 0, "solved": 0, "lengths": [], "cusps": [],
                                      "first": [], "vertices": [], "stage_time": [],
-                                     "errors": []})
+                                     "stage_added": 0, "errors": []})
         row["runs"] += 1
         if r.get("error"):
             row["errors"].append(r["error"])
@@ -49,6 +49,8 @@ def _rows(records: list[dict]) -> dict:
             row["vertices"].append(r["vertices"])
         if r.get("tight_end_time") is not None:
             row["stage_time"].append(r["tight_end_time"])
+            if r.get("tight_end_poses") or r.get("tight_end_shot") is not None:
+                row["stage_added"] += 1  # the stage handed the planner poses or a shot
     return table
 
 
@@ -79,17 +81,19 @@ def main() -> None:
     table = _rows(records)
     print(f"{args.planner}, {args.time:g} s per run, seeds 1-{args.seeds}")
     print(f"{'scene':<22} {'space':<10} {'stage':<6} {'solved':>8} {'first (s)':>10} "
-          f"{'length':>8} {'cusps':>6} {'vertices':>9}")
+          f"{'length':>8} {'cusps':>6} {'vertices':>9} {'stage ran':>10} {'added':>6}")
     out_rows = []
     for (name, space, stage), row in table.items():
         first, med, cus, ver = (median(row[k]) for k in ("first", "lengths", "cusps",
                                                           "vertices"))
         print(f"{name:<22} {space:<10} {stage:<6} {row['solved']:>3}/{row['runs']:<4} "
-              f"{first:>10.2f} {med:>8.2f} {cus:>6.1f} {ver:>9.0f}")
+              f"{first:>10.2f} {med:>8.2f} {cus:>6.1f} {ver:>9.0f} {len(row['stage_time']):>10} "
+              f"{row['stage_added']:>6}")
         out_rows.append({"scene": name, "space": space, "stage": stage, "runs": row["runs"],
                          "solved": row["solved"], "median_first_solution_time": first,
                          "median_length": med, "median_cusps": cus, "median_vertices": ver,
                          "median_stage_time": median(row["stage_time"]),
+                         "stage_runs": len(row["stage_time"]), "stage_added": row["stage_added"],
                          "lengths": row["lengths"], "first_solution_times": row["first"],
                          "cusps": row["cusps"], "errors": row["errors"]})
     os.makedirs(os.path.dirname(args.json) or ".", exist_ok=True)
