@@ -52,10 +52,38 @@ def main() -> None:
             print(f"\r{i + 1}/{args.pairs}", end="", flush=True)
     print()
     row["claims"] = dict(claims)
+    row["edge_sets"] = edge_rows()
     print(json.dumps(row, indent=2))
     os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, "paper_procedure.json"), "w") as fh:
         json.dump(row, fh, indent=2)
+
+
+def edge_rows() -> dict:
+    """The procedure on the edge sets of the tests: family borders, near-duplicates, the
+    paper's special sets (``tests/helpers.py``): pairs, length disagreements > 1e-9, pairs
+    for which no claim of Section IV applied."""
+    import sys
+
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
+    from helpers import border_goals, near_duplicate_pairs, structured_goals
+
+    borders = border_goals(np.random.default_rng(1), 3000)
+    sets = {"borders": (np.zeros_like(borders), borders),
+            "near-duplicates": near_duplicate_pairs(np.random.default_rng(2), 3000, 1.0, 1e3),
+            "special sets": (np.zeros_like(structured_goals()), structured_goals())}
+    out = {}
+    for name, (starts, goals) in sets.items():
+        row = {"pairs": len(goals), "disagree": 0, "no_claim": 0}
+        for a, b in zip(starts, goals, strict=True):
+            try:
+                paper = shortest_path_as_written(a, b)
+            except TypeError:  # solve_q1_as_written returned None: no claim applied
+                row["no_claim"] += 1
+                continue
+            row["disagree"] += abs(paper.length - rs_ompl.distance(a, b)) > 1e-9
+        out[name] = row
+    return out
 
 
 def _claim(a, b) -> str:
