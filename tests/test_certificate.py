@@ -179,3 +179,17 @@ def test_section_iv_as_written_matches_the_kernel():
             assert paper.length == pytest.approx(ours.length, abs=1e-9)
             assert math.dist(paper.end[:2], b[:2]) < 1e-9
             assert rs_ompl.certify(paper).holds
+
+
+def test_examples_2_and_3_through_13_and_14():
+    from rs_ompl.rs.paper import solve_q1_as_written
+
+    claim, length, pieces = solve_q1_as_written(0.97, 1.4, -1.2)  # Example 2 in Q1-
+    assert claim == "(13)"
+    for got, printed in zip(pieces[:3], (0.91905, 1.0757, 1.0434), strict=True):
+        assert got == pytest.approx(printed, abs=5e-5)
+    from rs_ompl.rs.paper import shortest_path_as_written
+
+    path = shortest_path_as_written((0, 0, 0), (-0.4, -0.4, -3))  # Example 3
+    assert path.length == pytest.approx(3.0, abs=1e-12)
+    assert math.dist(path.end[:2], (-0.4, -0.4)) < 1e-12
