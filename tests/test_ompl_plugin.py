@@ -118,3 +118,4 @@ def test_one_ompl_yaw_wrap():
     assert to_ompl_yaw(-math.pi) == -math.pi
     assert to_ompl_yaw(math.nextafter(math.pi, 0.0)) == math.nextafter(math.pi, 0.0)
     assert to_ompl_yaw(0.5) == 0.5
+

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import sys
+import threading
 from collections import OrderedDict
 
 from ..rs.geometric import distance_one as _distance_kernel
@@ -31,6 +32,7 @@ class GeometricReedsSheppStateSpace(ob.SE2StateSpace):
         super().__init__()
         self.turning_radius = as_radius(turning_radius)
         self._cache: OrderedDict = OrderedDict()
+        self._lock = threading.Lock()
         self._cache_size = int(cache_size)
         self.distance_calls = 0
         self.interpolate_calls = 0
@@ -75,19 +77,21 @@ class GeometricReedsSheppStateSpace(ob.SE2StateSpace):
     def path(self, s1, s2) -> Path:
         """The (cached) shortest path between two states."""
         key = (s1.getX(), s1.getY(), s1.getYaw(), s2.getX(), s2.getY(), s2.getYaw())
-        hit = self._cache.get(key)
-        if hit is not None:
-            self._cache.move_to_end(key)
-            return hit
+        with self._lock:  # planners may call from several threads
+            hit = self._cache.get(key)
+            if hit is not None:
+                self._cache.move_to_end(key)
+                return hit
         self.solves += 1
         path = shortest_path(key[:3], key[3:], self.turning_radius)
         self._remember(key, path)
         return path
 
     def _remember(self, key: tuple, path: Path) -> None:
-        self._cache[key] = path
-        if len(self._cache) > self._cache_size:
-            self._cache.popitem(last=False)
+        with self._lock:
+            self._cache[key] = path
+            if len(self._cache) > self._cache_size:
+                self._cache.popitem(last=False)
 
     def distance(self, s1, s2) -> float:
         # The compiled kernel is cheaper than a cache lookup, so distances are not cached; OMPL

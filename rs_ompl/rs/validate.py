@@ -10,6 +10,7 @@ import numpy as np
 from .domain import MAX_ABS_COORD, MAX_ABS_YAW, MAX_RADIUS, MAX_REACH, MIN_RADIUS
 
 _LIMITS = {"x": MAX_ABS_COORD, "y": MAX_ABS_COORD, "yaw": MAX_ABS_YAW}
+_ARRAY_LIMITS = np.array([MAX_ABS_COORD, MAX_ABS_COORD, MAX_ABS_YAW])
 
 
 def as_pose(value, name: str) -> tuple[float, float, float]:
@@ -76,13 +77,12 @@ def as_pose_array(value, name: str) -> np.ndarray:
     if arr.ndim == 0 or arr.shape[-1] != 3:
         raise ValueError(f"{name} must have shape (..., 3) (x, y, yaw last), got {arr.shape}")
     arr = arr.astype(np.float64, copy=False)
-    bad = ~np.isfinite(arr)
-    if bad.any():
-        idx = tuple(int(i) for i in np.argwhere(bad)[0][:-1])
-        raise ValueError(f"{name}[{idx}] has a non-finite value: {arr[idx].tolist()}")
-    limits = np.array([MAX_ABS_COORD, MAX_ABS_COORD, MAX_ABS_YAW])
-    out = np.abs(arr) > limits
-    if out.any():
+    if not (np.abs(arr) <= _ARRAY_LIMITS).all():  # one pass: also False for NaN and inf
+        bad = ~np.isfinite(arr)
+        if bad.any():
+            idx = tuple(int(i) for i in np.argwhere(bad)[0][:-1])
+            raise ValueError(f"{name}[{idx}] has a non-finite value: {arr[idx].tolist()}")
+        out = np.abs(arr) > _ARRAY_LIMITS
         idx = tuple(int(i) for i in np.argwhere(out)[0][:-1])
         raise ValueError(f"{name}[{idx}] is outside the supported range (|x|, |y| <= "
                          f"{MAX_ABS_COORD:g}, |yaw| <= {MAX_ABS_YAW:g}): {arr[idx].tolist()}")
