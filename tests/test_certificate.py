@@ -116,24 +116,29 @@ def test_equation_12_example_1():
     assert (stats.theta0, stats.psi_s) == (theta0, psi_s)
 
 
+def _beta_half_pi_optima(seed: int, n: int = 1500):
+    """Random Q1- goals whose optimum is in the case beta = pi/2, with their optimal paths."""
+    from rs_ompl.rs.symmetry import reduce_to_q1
+
+    rng = np.random.default_rng(seed)
+    goals = np.column_stack([rng.uniform(-8, 8, (n, 2)), rng.uniform(-math.pi, math.pi, n)])
+    for x, y, th in goals:
+        goal = reduce_to_q1(x, y, th)[:3]
+        path, stats = rs_ompl.shortest_path((0, 0, 0), goal, explain=True)
+        if stats.case == "beta = pi/2":
+            yield goal, path
+
+
 def test_equation_12_roots_contain_the_certificate():
     # Two independent routes to (theta0, psi_s): (12) from the goal, the certificate from the
     # optimal path. For every beta = pi/2 optimum the certificate's pair is a root of (12).
     from rs_ompl.rs.paper import switching_parameters
-    from rs_ompl.rs.symmetry import reduce_to_q1
 
-    rng = np.random.default_rng(8)
     checked = 0
-    for x, y, th in np.column_stack([rng.uniform(-8, 8, (1500, 2)),
-                                     rng.uniform(-math.pi, math.pi, 1500)]):
-        qx, qy, qth = reduce_to_q1(x, y, th)[:3]
-        path, stats = rs_ompl.shortest_path((0, 0, 0), (qx, qy, qth), explain=True)
-        if stats.case != "beta = pi/2":
-            continue
+    for goal, path in _beta_half_pi_optima(8):
         cert = rs_ompl.certify(path)
-        roots = switching_parameters(qx, qy, qth)
         assert any(abs(math.remainder(t - cert.theta0, 2 * math.pi)) < 1e-7
-                   and abs(p - cert.psi_s) < 1e-7 for t, p in roots), (qx, qy, qth)
+                   and abs(p - cert.psi_s) < 1e-7 for t, p in switching_parameters(*goal)), goal
         checked += 1
     assert checked > 1000
 
@@ -150,18 +155,11 @@ def test_section_iv_beta_half_pi_example_1():
 
 def test_section_iv_beta_half_pi_matches_the_kernel():
     from rs_ompl.rs.paper import beta_half_pi_paths
-    from rs_ompl.rs.symmetry import reduce_to_q1
 
-    rng = np.random.default_rng(9)
     checked = 0
-    for x, y, th in np.column_stack([rng.uniform(-8, 8, (1500, 2)),
-                                     rng.uniform(-math.pi, math.pi, 1500)]):
-        qx, qy, qth = reduce_to_q1(x, y, th)[:3]
-        path, stats = rs_ompl.shortest_path((0, 0, 0), (qx, qy, qth), explain=True)
-        if stats.case != "beta = pi/2":
-            continue
-        found = beta_half_pi_paths(qx, qy, qth)
-        assert len(found) == 1, (qx, qy, qth)  # feasibility leaves one root of (12)
+    for goal, path in _beta_half_pi_optima(9):
+        found = beta_half_pi_paths(*goal)
+        assert len(found) == 1, goal  # feasibility leaves one root of (12)
         assert sum(p[2] for p in found[0]) == pytest.approx(path.length, abs=1e-9)
         checked += 1
     assert checked > 1000
