@@ -19,12 +19,18 @@ from .validate import as_pose, as_pose_array, as_radius, check_reach
 
 
 def _word_table():
-    """For each Table III type and Table II code, the final word as (steer, gear, Q1- index)."""
-    table = [[()] * 8]
+    """For each Table III type, Table II code and ``from_goal`` flag, the final word as
+    ``(steer, gear, Q1- index)`` triples; solved from the goal, the word is driven backwards
+    (last segment first, gears flipped), as :meth:`Path.reversed` does."""
+    table = [[((), ())] * 8]
     for pattern in geo.PATTERNS[1:]:
         q1 = [Segment(st, g, float(j)) for j, (st, g) in enumerate(pattern)]
-        table.append([tuple((s.steer, s.gear, int(s.length)) for s in apply_transform(q1, code))
-                      for code in range(8)])
+        row = []
+        for code in range(8):
+            word = Path((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 1.0, tuple(apply_transform(q1, code)))
+            row.append(tuple(tuple((s.steer, s.gear, int(s.length)) for s in w.segments)
+                             for w in (word, word.reversed())))
+        table.append(row)
     return table
 
 
@@ -62,10 +68,7 @@ def _solve(start, goal, turning_radius, canonical=True):
         x0, y0, t0, x1, y1, t1, r, canonical)
     lengths = (l0, l1, l2, l3, l4)
     a, b = (x0, y0, normalize_angle(t0)), (x1, y1, normalize_angle(t1))
-    if from_goal:  # solved from the goal (canonical order): drive that word backwards
-        segments = tuple(Segment(st, -g, lengths[j] * r) for st, g, j in _WORDS[k][code][::-1])
-    else:
-        segments = tuple(Segment(st, g, lengths[j] * r) for st, g, j in _WORDS[k][code])
+    segments = tuple(Segment(st, g, lengths[j] * r) for st, g, j in _WORDS[k][code][from_goal])
     path = Path(a, b, r, segments)
     return path, k, code, n, qphi, lengths
 
@@ -133,27 +136,22 @@ def distance(start, goal, turning_radius: float = 1.0) -> float:
 
 def _word_of_key(key: int) -> str:
     k, code, from_goal = key // 16, (key // 2) % 8, key % 2
-    steps = [(st, g) for st, g, _ in _WORDS[k][code]]
-    if from_goal:
-        steps = [(st, -g) for st, g in steps[::-1]]
-    return " ".join(f"{st}{'+' if g > 0 else '-'}" for st, g in steps)
+    return " ".join(f"{st}{'+' if g > 0 else '-'}" for st, g, _ in _WORDS[k][code][from_goal])
 
 
 def optimal_words(starts, goals, turning_radius: float = 1.0) -> np.ndarray:
     """The optimal word (steering notation, e.g. ``"L+ S+ R+"``) for arrays of poses, broadcast
     as in :func:`distances`; the batch kernel, about 0.2 us per pair."""
-    a, b, r, shape, flat_a, flat_b = _broadcast_pairs(starts, goals, turning_radius)
+    r, shape, flat_a, flat_b = _broadcast_pairs(starts, goals, turning_radius)
     keys = geo.word_keys_many(flat_a, flat_b, r, math.prod(shape))
-    if (keys < 0).any():
-        i = int(np.argmax(keys < 0))
-        check_reach(flat_a[i * (len(flat_a) > 1)], flat_b[i * (len(flat_b) > 1)], r)
+    _explain_refused(keys < 0, flat_a, flat_b, r)
     unique, inverse = np.unique(keys, return_inverse=True)
     names = np.array([_word_of_key(int(k)) for k in unique], dtype=object)
     return names[inverse].reshape(shape)
 
 
 def _broadcast_pairs(starts, goals, turning_radius):
-    """Validated inputs of a batch call and their flat ``(K, 3)`` rows (K = 1 or N)."""
+    """Radius, broadcast shape and flat ``(K, 3)`` rows (K = 1 or N) of a batch call."""
     a = as_pose_array(starts, "starts")
     b = as_pose_array(goals, "goals")
     r = as_radius(turning_radius)
@@ -163,7 +161,15 @@ def _broadcast_pairs(starts, goals, turning_radius):
         raise ValueError(
             f"starts and goals must broadcast: shapes {a.shape} and {b.shape}"
         ) from None
-    return a, b, r, shape, _rows(a, shape), _rows(b, shape)
+    return r, shape, _rows(a, shape), _rows(b, shape)
+
+
+def _explain_refused(refused: np.ndarray, flat_a, flat_b, r: float) -> None:
+    """Raise the error of the first pair the kernel refused: every pose was checked, so only
+    the reach can be at fault."""
+    if refused.any():
+        i = int(np.argmax(refused))
+        check_reach(flat_a[i * (len(flat_a) > 1)], flat_b[i * (len(flat_b) > 1)], r)
 
 
 def distances(starts, goals, turning_radius: float = 1.0) -> np.ndarray:
@@ -172,11 +178,9 @@ def distances(starts, goals, turning_radius: float = 1.0) -> np.ndarray:
     ``starts`` and ``goals`` have shapes ``(..., 3)``; the result has their broadcast leading
     shape (``(3,)`` with ``(N, 3)`` gives ``(N,)``, two ``(3,)`` give a 0-d array).
     """
-    a, b, r, shape, flat_a, flat_b = _broadcast_pairs(starts, goals, turning_radius)
+    r, shape, flat_a, flat_b = _broadcast_pairs(starts, goals, turning_radius)
     out = geo.distance_many(flat_a, flat_b, r, math.prod(shape))
-    if np.isnan(out).any():  # only the reach can fail here: every pose was checked
-        i = int(np.argmax(np.isnan(out)))
-        check_reach(flat_a[i * (len(flat_a) > 1)], flat_b[i * (len(flat_b) > 1)], r)
+    _explain_refused(np.isnan(out), flat_a, flat_b, r)
     return out.reshape(shape)
 
 
