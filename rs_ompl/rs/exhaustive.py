@@ -231,14 +231,19 @@ def _reaches(m, end, x, y, phi, total):
     return np.asarray((m.hypot(ex - x, ey - y) <= tol) & (dh <= tol), dtype=bool)
 
 
-def _ends_ok(m, name, t, u, v, x, y, phi):
-    steps = [(st, g) for st, g, _ in _BASES[name]]
-    segs = _segments_of(m, name, t, u, v)
+def _valid(m, steps, segs, x, y, phi):
+    """``(ok, total)``: where the word ``steps`` with lengths ``segs`` exists (finite) and its
+    integrated end reaches the goal, and its total length."""
     total = np.sum(segs, axis=0)
     ok = m.isfinite(total)
     safe = [np.where(ok, s, np.zeros_like(s)) for s in segs]
-    total = np.where(ok, total, np.zeros_like(total))
-    return ok & _reaches(m, _end_of(m, steps, safe), x, y, phi, total)
+    end = _end_of(m, steps, safe)
+    return ok & _reaches(m, end, x, y, phi, np.where(ok, total, np.zeros_like(total))), total
+
+
+def _ends_ok(m, name, t, u, v, x, y, phi):
+    steps = [(st, g) for st, g, _ in _BASES[name]]
+    return _valid(m, steps, _segments_of(m, name, t, u, v), x, y, phi)[0]
 
 
 def _build_words():
@@ -302,10 +307,7 @@ def _try_word(m, i, word, goal, best_so_far):
     segs = _segments_of(m, name, t, u, v)
     if backwards:
         segs = segs[::-1]
-    total = np.sum(segs, axis=0)
-    ok = m.isfinite(total)
-    end = _end_of(m, steps, [np.where(ok, s, np.zeros_like(s)) for s in segs])
-    ok &= _reaches(m, end, x0, y0, p0, np.where(ok, total, np.zeros_like(total)))
+    ok, total = _valid(m, steps, segs, x0, y0, p0)
     take = ok & np.asarray(total < best, dtype=bool)
     best[take] = total[take]
     best_word[take] = i
