@@ -37,29 +37,14 @@ import rs_ompl
 from rs_ompl.rs import exhaustive
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
-from helpers import near_duplicate_pairs, ompl_distances, tie_pairs  # noqa: E402
+from helpers import end_error, near_duplicate_pairs, ompl_distances, tie_pairs  # noqa: E402
 
 
 def chord_end_error(path) -> float:
-    """End error of a path (metres) by chords along mean headings, independent of
-    ``Path.advance``/``sample``; relative to max(turning radius, distance of the poses).
-
-    Integrated from the start translated to the origin (the goal's offset from a nearby start
-    is exact in float64), so far-away frames add no rounding of their own.
-    """
-    x, y, h = 0.0, 0.0, path.start[2]
-    r = path.turning_radius
-    for seg in path.segments:
-        ds = seg.length * seg.gear
-        k = {"L": 1, "S": 0, "R": -1}[seg.steer]
-        turn = k * ds / r
-        chord = ds if k == 0 else 2.0 * r * math.sin(0.5 * turn) * k
-        x += chord * math.cos(h + 0.5 * turn)
-        y += chord * math.sin(h + 0.5 * turn)
-        h += turn
-    gx, gy, gh = path.goal[0] - path.start[0], path.goal[1] - path.start[1], path.goal[2]
-    err = max(math.hypot(x - gx, y - gy), r * abs(math.remainder(h - gh, 2 * math.pi)))
-    return err / max(r, math.hypot(gx, gy))
+    """End error of a path by the tests' chord integrator (``tests/helpers.end_error``, float64,
+    start translated to the origin), relative to max(turning radius, distance of the poses)."""
+    dist = math.hypot(path.goal[0] - path.start[0], path.goal[1] - path.start[1])
+    return end_error(path) / max(path.turning_radius, dist)
 
 
 def random_set(rng, n, radius, scale):
