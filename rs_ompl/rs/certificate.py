@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .path import STEER_SIGN, Path
+from .path import STEER_SIGN, Path, advance_many, segment_of_controls
 
 
 @dataclass(frozen=True)
@@ -73,19 +73,13 @@ def _controls(path: Path):
 
 def _samples(path: Path, per_segment: int):
     """Unit-radius samples: arc length, position relative to the start, heading, (u, v)."""
-    h = path.start[2]
-    x, y = 0.0, 0.0
+    pose = (0.0, 0.0, path.start[2])
     rows = []
     for u, v, length in _controls(path):
         t = np.linspace(0.0, length, per_segment + 1)
-        if v == 0:
-            xs, ys, hs = x + u * t * math.cos(h), y + u * t * math.sin(h), np.full_like(t, h)
-        else:
-            hs = h + v * t
-            xs = x + (np.sin(hs) - math.sin(h)) * (u * v)
-            ys = y - (np.cos(hs) - math.cos(h)) * (u * v)
+        xs, ys, hs = advance_many(pose, segment_of_controls(u, v, length), t, 1.0).T
         rows.append((t, xs, ys, hs, u, v))
-        x, y, h = float(xs[-1]), float(ys[-1]), float(hs[-1])
+        pose = (float(xs[-1]), float(ys[-1]), float(hs[-1]))
     return rows
 
 

@@ -18,6 +18,11 @@ from __future__ import annotations
 
 import math
 
+from . import geometric as geo
+from .path import Path, Segment, advance, normalize_angle, segment_of_controls
+from .symmetry import apply_transform, reduce_to_q1
+from .validate import as_pose, as_radius, check_reach
+
 _TOL = 1e-12  # a root on a sign border belongs to both regions
 
 
@@ -69,16 +74,9 @@ def _part(turn: float, u_first: int, v: int, to_s: bool) -> list[tuple[int, int,
 
 def _drive(pose, parts, sign=1.0):
     """Integrate ``(u, v, length)`` pieces from ``pose`` (``sign=-1``: backwards in time)."""
-    x, y, h = pose
     for u, v, length in parts:
-        t = sign * length
-        if v == 0:
-            x, y = x + u * t * math.cos(h), y + u * t * math.sin(h)
-        else:
-            h1 = h + v * t
-            x, y, h = x + u * v * (math.sin(h1) - math.sin(h)), \
-                y - u * v * (math.cos(h1) - math.cos(h)), h1
-    return x, y, h
+        pose = advance(pose, segment_of_controls(u, v, length), sign * length, 1.0)
+    return pose
 
 
 def beta_half_pi_paths(x: float, y: float, theta: float) -> list[list[tuple[int, int, float]]]:
@@ -133,8 +131,6 @@ def solve_q1_as_written(x: float, y: float, theta: float):
     :mod:`rs_ompl.rs.geometric`). Returns ``(type id, length, pieces)``, lengths at unit
     radius, or ``None`` where no claim applies.
     """
-    from . import geometric as geo
-
     found = beta_half_pi_paths(x, y, theta)
     if found:
         pieces = found[0]
@@ -164,11 +160,6 @@ def shortest_path_as_written(start, goal, turning_radius: float = 1.0):
     """The optimal path by Section IV as written: Step 1 (Table II into Q1-), Step 2
     (:func:`solve_q1_as_written`), Step 3 (Table II back). Same conventions as
     :func:`rs_ompl.shortest_path`; pure Python, for reference and explanation."""
-    from . import geometric as geo
-    from .path import Path, Segment, normalize_angle
-    from .symmetry import apply_transform, reduce_to_q1
-    from .validate import as_pose, as_radius, check_reach
-
     a, b = as_pose(start, "start"), as_pose(goal, "goal")
     r = as_radius(turning_radius)
     check_reach(a, b, r)
@@ -176,8 +167,7 @@ def shortest_path_as_written(start, goal, turning_radius: float = 1.0):
     qx, qy, qphi, code = reduce_to_q1(x, y, phi)[:4]
     case, _, pieces = solve_q1_as_written(qx, qy, qphi)
     if case == "beta = pi/2":
-        segs = [Segment("S" if v == 0 else ("L" if u * v > 0 else "R"), u, length)
-                for u, v, length in pieces]
+        segs = [segment_of_controls(u, v, length) for u, v, length in pieces]
     else:
         k = {"(13)": 6, "type 7": 7, "type 8": 8, "(14)": 9}[case]
         segs = [Segment(st, g, pieces[j]) for j, (st, g) in enumerate(geo.PATTERNS[k])]

@@ -23,7 +23,8 @@ import numpy as np
 
 from .angles import normalize_angle, normalize_angles
 
-__all__ = ["Path", "Segment", "advance", "normalize_angle", "normalize_angles"]
+__all__ = ["Path", "Segment", "advance", "advance_many", "normalize_angle", "normalize_angles",
+           "segment_of_controls"]
 STEER_SIGN = {"L": 1, "S": 0, "R": -1}
 
 
@@ -62,7 +63,12 @@ def advance(pose: tuple[float, float, float], seg: Segment, s: float, radius: fl
     return (x + rk * (math.sin(h1) - math.sin(h)), y - rk * (math.cos(h1) - math.cos(h)), h1)
 
 
-def _advance_many(pose, seg: Segment, s: np.ndarray, radius: float) -> np.ndarray:
+def segment_of_controls(u: int, v: int, length: float) -> Segment:
+    """The segment of the paper's controls: ``u`` the gear, ``v`` the angular velocity."""
+    return Segment("S" if v == 0 else ("L" if u * v > 0 else "R"), u, length)
+
+
+def advance_many(pose, seg: Segment, s: np.ndarray, radius: float) -> np.ndarray:
     """Vectorised :func:`advance` for many arc lengths ``s`` along one segment."""
     x, y, h = pose
     k = STEER_SIGN[seg.steer]
@@ -173,7 +179,7 @@ class Path:
                 continue
             n = max(1, math.ceil(seg.length / step))
             s = np.linspace(0.0, seg.length, n + 1)[1:]
-            pieces.append(_advance_many(knot, seg, s, self.turning_radius))
+            pieces.append(advance_many(knot, seg, s, self.turning_radius))
         out = np.concatenate(pieces)
         out[:, 2] = normalize_angles(out[:, 2])
         out[-1] = self.goal
