@@ -41,7 +41,7 @@ HALF_PI = 0.5 * math.pi
 # Existence conditions (say q = d^2 - 4 >= 0) are tested exactly, without a tolerance: q is
 # formed without cancellation, and where rounding drops a candidate on its border the
 # neighbouring type, whose word shares the border path (one piece of length 0), returns it.
-# (Measured: a relative tolerance of 0, 8 eps or 8000 eps gave the same lengths on 3,000
+# (Measured once, when the tolerance existed: 0, 8 eps or 8000 eps gave the same lengths on 3,000
 # border and near-duplicate goals against the 40-digit reference.)
 # Symmetric acceptance of arc angles (radians): an arc computed in [-ANGLE_TOL, 0) is an arc
 # of 0 that rounding pushed below, and becomes 0 instead of a full turn. The arcs are sums of
@@ -93,9 +93,9 @@ INTERVALS = (
 )
 # Evaluation order: the beta = pi/2 types first, because one of them that exists with both
 # free arcs within pi/2 is optimal and ends the search (Lemma 8: a feasible trajectory of the
-# sufficient family with psi_f >= 0; measured: 702,312 such exits in 1.2e6 random pairs, none
-# longer than the full search, and none on 20,000 border and 50,000 near-duplicate goals), then
-# the others, whose early returns use the best length so far.
+# sufficient family with psi_f >= 0; benchmarks/kernel_probes.py: 702,374 exits in 1.2e6
+# random pairs, none longer than the full search, nor on 20,000 border and 50,000
+# near-duplicate goals), then the others, whose early returns use the best length so far.
 _ORDER = (2, 1, 4, 3, 5, 9, 6, 8, 7)
 _LO = np.array([lo for lo, _ in INTERVALS])
 _HI = np.array([hi for _, hi in INTERVALS])
@@ -210,9 +210,9 @@ def _t7_lrlr(d2, h, q, phi, bound):
     """L+a R+b L-b R-c: start left -> goal right, D = 2 (1 - 2 cos b) along a - b + pi/2.
 
     ``d = 2 |1 - 2 cos b|`` has a root with b <= pi/3 (d <= 2) and one with b >= pi/3; only the
-    first is ever optimal (measured: of 1.2e6 random pairs, 33,477 took this type, none with
-    b > pi/3, and dropping the second root changed no length on 4e5 random pairs or on the
-    40-digit border and near-duplicate sets), so only it is evaluated, in the half-angle form
+    first is ever optimal (measured once with both roots: none of 33,477 type-7 optima in 1.2e6
+    random pairs had b > pi/3; without it the kernel still agrees with the exhaustive reference,
+    which tries both roots, on the 10^6 pairs of verify_optimality.py), so only it is evaluated, in the half-angle form
     ``1 - cos b = 2 sin^2(b/2) = (2 - d) / 4``, well conditioned where b vanishes.
     """
     if q > 0.0:  # d > 2
