@@ -212,8 +212,9 @@ def _t7_lrlr(d2, h, q, phi, bound):
     ``d = 2 |1 - 2 cos b|`` has a root with b <= pi/3 (d <= 2) and one with b >= pi/3; only the
     first is ever optimal (measured once with both roots: none of 33,477 type-7 optima in 1.2e6
     random pairs had b > pi/3; without it the kernel still agrees with the exhaustive reference,
-    which tries both roots, on the 10^6 pairs of verify_optimality.py), so only it is evaluated, in the half-angle form
-    ``1 - cos b = 2 sin^2(b/2) = (2 - d) / 4``, well conditioned where b vanishes.
+    which tries both roots, on the 10^6 pairs of verify_optimality.py), so only it is
+    evaluated, in the half-angle form ``1 - cos b = 2 sin^2(b/2) = (2 - d) / 4``, well
+    conditioned where b vanishes.
     """
     if q > 0.0:  # d > 2
         return _NONE
