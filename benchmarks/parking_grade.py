@@ -50,7 +50,7 @@ kwargs = dict(spec["kwargs"])
 if kwargs.get("cost") == "length":
     from rs_ompl import Cost
     kwargs["cost"] = Cost()
-r = plan(spec["scene"], "rrtstar", spec["time"], seed=spec["seed"],
+r = plan(spec["scene"], spec.get("planner", "rrtstar"), spec["time"], seed=spec["seed"],
          max_iterations=spec["max_iterations"], **kwargs)
 segs = [s for e in r.segments for s in e if s.length > 0]
 back = math.fsum(s.length for s in segs if s.gear < 0)
@@ -99,7 +99,8 @@ def run_one(spec: dict, pythonpath: str | None) -> dict:
     except (IndexError, json.JSONDecodeError):
         tail = (proc.stderr.strip().splitlines() or [f"exit {proc.returncode}"])[-1]
         out = {"solved": False, "error": tail[:300]}
-    return {"scene": Path(spec["scene"]).stem, "config": spec["label"], "seed": spec["seed"],
+    return {"scene": Path(spec["scene"]).stem, "config": spec["label"],
+            "planner": spec.get("planner", "rrtstar"), "seed": spec["seed"],
             "max_iterations": spec["max_iterations"], "time_limit": spec["time"], **out}
 
 
@@ -117,7 +118,7 @@ def sweep(args: argparse.Namespace) -> None:
             label = args.label or config
             if (Path(scene).stem, label, seed, args.max_iterations or None) not in done:
                 specs.append({"scene": scene, "label": label, "kwargs": CONFIGS[config],
-                              "seed": seed, "time": args.time,
+                              "planner": args.planner, "seed": seed, "time": args.time,
                               "max_iterations": args.max_iterations or None})
     print(f"{len(specs)} runs to do -> {out}", file=sys.stderr)
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool, out.open("a") as f:
@@ -228,6 +229,8 @@ def _fmt(v, spec=".1f"):
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--config", action="append", choices=sorted(CONFIGS))
+    ap.add_argument("--planner", default="rrtstar",
+                    help="planner name of plan() (default rrtstar; e.g. rs-rrtstar)")
     ap.add_argument("--label", help="name the records' configuration (e.g. today)")
     ap.add_argument("--pythonpath", help="run the workers on this checkout of rs_ompl")
     ap.add_argument("--scenes", nargs="*", help="scene files or bundled names")

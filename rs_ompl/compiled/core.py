@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..rs.cost import Cost
 from . import kernel as K
 from .footprint import Obstacles, fcl_table, grown_table
 from .index import grid_of
@@ -34,13 +35,18 @@ class RRTstarSettings:
     """OMPL RRT*'s parameters (names as its ``params()``): ``range`` (metres of Reeds-Shepp
     length per extension), ``goal_bias``, ``rewire_factor`` (OMPL's default 1.1); the goal
     threshold (OMPL's ``GoalRegion`` default: float epsilon) and the cost threshold (stop
-    once the best cost is below it; OMPL's path-length default 0: never)."""
+    once the best cost is below it; OMPL's path-length default 0: never). ``cost``
+    (:class:`rs_ompl.Cost`) prices each edge's shortest word as the car drives it (default:
+    the length), ``backwards`` for a tree grown from the goal (the car drives each edge
+    child -> parent)."""
 
     range: float
     goal_bias: float = 0.05
     rewire_factor: float = 1.1
     goal_threshold: float = sys.float_info.epsilon
     cost_threshold: float = 0.0
+    cost: Cost = Cost()
+    backwards: bool = False
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.range) and self.range > 0):
@@ -49,6 +55,8 @@ class RRTstarSettings:
             raise ValueError(f"goal_bias must be in [0, 1], got {self.goal_bias!r}")
         if not (math.isfinite(self.rewire_factor) and self.rewire_factor > 0):
             raise ValueError(f"rewire_factor must be positive, got {self.rewire_factor!r}")
+        if not isinstance(self.cost, Cost):
+            raise TypeError(f"cost must be a rs_ompl.Cost, got {self.cost!r}")
 
 
 def r_rrt(rewire_factor: float, measure: float, dimension: int = 3) -> float:
@@ -81,7 +89,8 @@ class RRTstarCore:
         self.params = np.array([settings.range, settings.goal_bias, turning_radius, step,
                                 r_rrt(settings.rewire_factor, measure, dimension),
                                 1.0 / dimension, settings.goal_threshold,
-                                settings.cost_threshold])
+                                settings.cost_threshold, settings.cost.reverse, settings.cost.cusp,
+                                1.0 if settings.backwards else 0.0])
         cell = max(GRID_CELL_RADII * turning_radius, math.sqrt(area / MAX_GRID_CELLS))
         self._grid = grid_of(self.bounds, cell)
         self._seed = seed

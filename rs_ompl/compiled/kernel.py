@@ -1,5 +1,13 @@
 """The compiled RRT* iteration, OMPL's ``RRTstar::solve`` loop (ompl 1.7.0) with delayed
-collision checking, the r-disc rewiring radius and the path-length objective.
+collision checking, the r-disc rewiring radius and the path-length objective, or the
+shortest words priced by a cost (``forward + reverse x backward + cusp x gear changes`` of
+each edge as the car drives it, as :func:`rs_ompl.planning.problem.objective` prices them for
+OMPL's planners). With a cusp weight, a gear change *at* a vertex (the curve into it ends
+in one gear, the curve out of it starts in the other) is paid too: each vertex keeps the gears
+of its curve from the parent, so the cost of a vertex is the weighted cost of the whole path
+to it, cusps between edges included; a rewiring that changes the gear a vertex is reached in
+is taken only when it lowers that vertex's cost by at least the cusp weight, so that no cost
+in the tree rises.
 
 One iteration: sample (the goal with probability ``goal_bias`` while fewer goal states than
 there are goals are in the tree, cycling through them as ``GoalStates::sampleGoal`` does;
@@ -28,6 +36,7 @@ import numpy as np
 from ..rs.angles import wrap_angle
 from ..rs.geometric import distance_one
 from ..rs.sampling import curve_pose_kernel
+from ..rs.word_summary import shortest_split
 from .footprint import INVALID, PENDING, VALID, Workspace, motion_check, workspace
 from .index import insert, lists_of, lower_bound, near, nearest, next_uniform
 from .jitkey import kjit
@@ -38,8 +47,10 @@ N, ITER, NGOAL, BEST, GOALPOS, CHECKS, POSES, SOLVES, APPROX, RETRY = range(10)
 # reals: best cost, distance of the approximate vertex to the goal
 BEST_COST, APPROX_DIST = range(2)
 # params: range, goal bias, turning radius, path step, r_rrt, 1 / dimension, goal threshold,
-# cost threshold (stop below it)
-RANGE, GOAL_BIAS, RADIUS, STEP, R_RRT, INV_DIM, GOAL_TOL, COST_TOL = range(8)
+# cost threshold (stop below it), reverse weight, cusp weight (metres per gear change), 1 when
+# the tree is driven backwards (grown from the goal: the car drives child -> parent)
+RANGE, GOAL_BIAS, RADIUS, STEP, R_RRT, INV_DIM, GOAL_TOL, COST_TOL, REVERSE, CUSP, \
+    BACKWARDS = range(11)
 # iteration and chunk outcomes
 DONE, WAIT, SATISFIED = 0, 1, 2
 
@@ -50,7 +61,9 @@ class Tree(NamedTuple):
     poses: np.ndarray  # (cap, 3)
     parent: np.ndarray  # (cap,) -1 for a start
     cost: np.ndarray  # cost from its start
-    inc: np.ndarray  # cost of the edge from its parent
+    inc: np.ndarray  # cost of the edge from its parent (without the gear change before it)
+    gear_first: np.ndarray  # gears (+1, -1; 0: none) of the first and last pieces of the
+    gear_last: np.ndarray  # curve parent -> vertex
     child: np.ndarray  # first child, -1 if none
     sib_next: np.ndarray
     sib_prev: np.ndarray
@@ -64,7 +77,11 @@ class Tree(NamedTuple):
     rng: np.ndarray  # uint64[1]
     # scratch of one iteration
     nbh: np.ndarray
-    nbh_d: np.ndarray
+    nbh_d: np.ndarray  # distances to the new vertex
+    nbh_in: np.ndarray  # edge costs neighbour -> new vertex
+    nbh_out: np.ndarray  # edge costs new vertex -> neighbour
+    nbh_g0: np.ndarray  # gears of the first and last pieces of the curve neighbour -> new
+    nbh_gl: np.ndarray
     costs: np.ndarray
     order: np.ndarray
     valid: np.ndarray  # int8: 0 unknown, 1 valid, -1 invalid
@@ -86,13 +103,17 @@ def new_tree(capacity: int, grid: np.ndarray, seed: int) -> Tree:
         return np.full(capacity, -1, np.int64)
 
     return Tree(poses=np.zeros((capacity, 3)), parent=links(), cost=np.zeros(capacity),
-                inc=np.zeros(capacity), child=links(), sib_next=links(), sib_prev=links(),
+                inc=np.zeros(capacity), gear_first=np.zeros(capacity, np.int64),
+                gear_last=np.zeros(capacity, np.int64), child=links(), sib_next=links(),
+                sib_prev=links(),
                 in_goal=np.zeros(capacity, np.bool_), cell_next=links(),
                 cell_head=np.full(lists_of(grid), -1, np.int64), grid=grid,
                 goal_list=np.zeros(capacity, np.int64), ints=ints,
                 reals=np.array([math.inf, math.inf]),
                 rng=np.array([seed % 2**64], dtype=np.uint64),
                 nbh=np.zeros(capacity, np.int64), nbh_d=np.zeros(capacity),
+                nbh_in=np.zeros(capacity), nbh_out=np.zeros(capacity),
+                nbh_g0=np.zeros(capacity, np.int64), nbh_gl=np.zeros(capacity, np.int64),
                 costs=np.zeros(capacity), order=np.zeros(capacity, np.int64),
                 valid=np.zeros(capacity, np.int8), stack=np.zeros(capacity, np.int64),
                 cand=np.zeros(capacity, np.int64), cand_lb=np.zeros(capacity),
@@ -124,6 +145,7 @@ def add_start(t, x, y, yaw):
     t.parent[v] = -1
     t.cost[v] = 0.0
     t.inc[v] = 0.0
+    t.gear_first[v] = t.gear_last[v] = 0
     insert(t.grid, t.cell_head, t.cell_next, t.poses, v)
     t.ints[N] = v + 1
     return v
@@ -141,6 +163,41 @@ def _sample(t, p, bounds, goals):
         q[0] = bounds[0] + (bounds[1] - bounds[0]) * next_uniform(t.rng)
         q[1] = bounds[2] + (bounds[3] - bounds[2]) * next_uniform(t.rng)
         q[2] = wrap_angle(-math.pi + 2.0 * math.pi * next_uniform(t.rng))
+
+
+@kjit
+def _edge_costs(p, a, b, d):
+    """``(cost a -> b, cost b -> a, first gear, last gear)`` of the tree edges between poses
+    ``a`` and ``b`` at distance ``d``, and the gears of the first and last pieces of the
+    curve a -> b: costs ``d`` and no gears for the path length; with weights, the shortest
+    word a -> b priced as the car drives it (b -> a is its time reversal: forward and
+    backward swapped; a tree grown from the goal drives every edge child -> parent)."""
+    if p[REVERSE] == 1.0 and p[CUSP] == 0.0:
+        return d, d, 0, 0
+    forward, backward, cusps, g0, gl = shortest_split(a[0], a[1], a[2], b[0], b[1], b[2],
+                                                      p[RADIUS])
+    ahead = forward + p[REVERSE] * backward + p[CUSP] * cusps
+    behind = backward + p[REVERSE] * forward + p[CUSP] * cusps
+    if p[BACKWARDS] != 0.0:
+        return behind, ahead, g0, gl
+    return ahead, behind, g0, gl
+
+
+@kjit
+def _junction(p, last, first):
+    """The cusp weight when a vertex reached by a curve ending in gear ``last`` leaves by one
+    starting in gear ``first`` (a gear change at the vertex), else 0. The rule is the same
+    for a tree grown from the goal: driving both curves reversed flips both gears."""
+    return p[CUSP] if last != 0 and first != 0 and last != first else 0.0
+
+
+@kjit
+def _price_neighbours(t, p, k):
+    """``nbh_in`` / ``nbh_out``: the edge costs between each neighbour and the new vertex,
+    with the gears of the curve neighbour -> new."""
+    for i in range(k):
+        t.nbh_in[i], t.nbh_out[i], t.nbh_g0[i], t.nbh_gl[i] = _edge_costs(
+            p, t.poses[t.nbh[i]], t.new, t.nbh_d[i])
 
 
 @kjit
@@ -176,8 +233,9 @@ def _unlink(t, v):
 
 
 @kjit
-def _update_child_costs(t, v):
-    """OMPL's updateChildCosts: the costs of everything below ``v``."""
+def _update_child_costs(t, p, v):
+    """OMPL's updateChildCosts: the costs of everything below ``v`` (gear changes at the
+    vertices included)."""
     top = 0
     c = t.child[v]
     while c >= 0:
@@ -187,7 +245,8 @@ def _update_child_costs(t, v):
     while top > 0:
         top -= 1
         u = t.stack[top]
-        t.cost[u] = t.cost[t.parent[u]] + t.inc[u]
+        w = t.parent[u]
+        t.cost[u] = t.cost[w] + _junction(p, t.gear_last[w], t.gear_first[u]) + t.inc[u]
         c = t.child[u]
         while c >= 0:
             t.stack[top] = c
@@ -198,10 +257,11 @@ def _update_child_costs(t, v):
 @kjit
 def _choose_parent(t, p, obs, table, k, nv, d_new):
     """Delayed collision checking: the cheapest neighbour with a valid motion (``-2`` when an
-    answer of FCL is needed), else ``nv``; its cost and edge cost."""
+    answer of FCL is needed), else ``nv``; its cost, edge cost and the edge's gears."""
     new = t.new
     for i in range(k):
-        t.costs[i] = t.cost[t.nbh[i]] + t.nbh_d[i]
+        u = t.nbh[i]
+        t.costs[i] = t.cost[u] + _junction(p, t.gear_last[u], t.nbh_g0[i]) + t.nbh_in[i]
         t.valid[i] = 0
     _sort_by_cost(t, k)
     for j in range(k):
@@ -213,20 +273,38 @@ def _choose_parent(t, p, obs, table, k, nv, d_new):
             ok = motion_check(obs, t.poses[v], new, p[RADIUS], p[STEP], table,
                               t.ints[POSES:POSES + 1], t.work)
             if ok == PENDING:
-                return -2, 0.0, 0.0
+                return -2, 0.0, 0.0, 0, 0
         if ok == VALID:
             t.valid[i] = 1
-            return v, t.costs[i], t.nbh_d[i]
+            return v, t.costs[i], t.nbh_in[i], t.nbh_g0[i], t.nbh_gl[i]
         t.valid[i] = -1
-    return nv, t.cost[nv] + d_new, d_new
+    inc, _, g0, gl = _edge_costs(p, t.poses[nv], new, d_new)
+    return nv, t.cost[nv] + _junction(p, t.gear_last[nv], g0) + inc, inc, g0, gl
 
 
 @kjit
-def _check_rewires(t, p, obs, table, k, parent, new_cost):
-    """The motions new -> neighbour that rewiring may need; False when FCL must answer."""
+def _rewired_cost(t, p, i, v, new_cost):
+    """The cost of neighbour ``i`` through the new vertex ``v`` (cost ``new_cost``), or
+    ``inf`` when that would not lower it, or when it changes the gear the neighbour is reached
+    in and lowers its cost by less than a cusp (its children's gear changes could then cost
+    more: costs in the tree must only fall)."""
+    u = t.nbh[i]
+    through = new_cost + _junction(p, t.gear_last[v], -t.nbh_gl[i]) + t.nbh_out[i]
+    if not through < t.cost[u]:
+        return math.inf
+    if -t.nbh_g0[i] != t.gear_last[u] and t.child[u] >= 0 and through + p[CUSP] > t.cost[u]:
+        return math.inf
+    return through
+
+
+@kjit
+def _check_rewires(t, p, obs, table, k, parent, new_cost, gl):
+    """The motions new -> neighbour that rewiring may need (the new vertex reached in gear
+    ``gl``); False when FCL must answer."""
     for i in range(k):
         v = t.nbh[i]
-        if v != parent and t.valid[i] == 0 and new_cost + t.nbh_d[i] < t.cost[v]:
+        through = new_cost + _junction(p, gl, -t.nbh_gl[i]) + t.nbh_out[i]
+        if v != parent and t.valid[i] == 0 and through < t.cost[v]:
             t.ints[CHECKS] += 1
             ok = motion_check(obs, t.new, t.poses[v], p[RADIUS], p[STEP], table,
                               t.ints[POSES:POSES + 1], t.work)
@@ -252,12 +330,14 @@ def _goal_distance(t, p, goals, v):
 
 
 @kjit
-def _commit(t, p, goals, k, parent, new_cost, inc):
-    """Add the new vertex, rewire, test the goal; SATISFIED when the cost threshold is met."""
+def _commit(t, p, goals, k, parent, new_cost, inc, g0, gl):
+    """Add the new vertex (its edge's gears ``g0``, ``gl``), rewire, test the goal; SATISFIED
+    when the cost threshold is met."""
     v = t.ints[N]
     t.poses[v, 0], t.poses[v, 1], t.poses[v, 2] = t.new[0], t.new[1], t.new[2]
     t.cost[v] = new_cost
     t.inc[v] = inc
+    t.gear_first[v], t.gear_last[v] = g0, gl
     t.child[v] = -1
     _link(t, v, parent)
     insert(t.grid, t.cell_head, t.cell_next, t.poses, v)
@@ -265,12 +345,16 @@ def _commit(t, p, goals, k, parent, new_cost, inc):
     improved = False
     for i in range(k):
         u = t.nbh[i]
-        if u != parent and new_cost + t.nbh_d[i] < t.cost[u] and t.valid[i] == 1:
+        if u == parent or t.valid[i] != 1:
+            continue
+        through = _rewired_cost(t, p, i, v, new_cost)
+        if through < math.inf:
             _unlink(t, u)
             _link(t, u, v)
-            t.inc[u] = t.nbh_d[i]
-            t.cost[u] = new_cost + t.nbh_d[i]
-            _update_child_costs(t, u)
+            t.inc[u] = t.nbh_out[i]
+            t.gear_first[u], t.gear_last[u] = -t.nbh_gl[i], -t.nbh_g0[i]
+            t.cost[u] = through
+            _update_child_costs(t, p, u)
             improved = True
     d_goal = _goal_distance(t, p, goals, v)
     if d_goal < p[GOAL_TOL]:
@@ -323,10 +407,11 @@ def iterate(t, p, obs, bounds, goals, table):
     r = min(p[RANGE], p[R_RRT] * (math.log(card) / card) ** p[INV_DIM])
     k = near(t.grid, t.cell_head, t.cell_next, t.poses, t.new, p[RADIUS], r, t.nbh, t.nbh_d,
              t.ints[SOLVES:SOLVES + 1])
-    parent, new_cost, inc = _choose_parent(t, p, obs, table, k, nv, d)
-    if parent == -2 or not _check_rewires(t, p, obs, table, k, parent, new_cost):
+    _price_neighbours(t, p, k)
+    parent, new_cost, inc, g0, gl = _choose_parent(t, p, obs, table, k, nv, d)
+    if parent == -2 or not _check_rewires(t, p, obs, table, k, parent, new_cost, gl):
         return WAIT
-    return _commit(t, p, goals, k, parent, new_cost, inc)
+    return _commit(t, p, goals, k, parent, new_cost, inc, g0, gl)
 
 
 @kjit

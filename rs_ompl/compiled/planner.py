@@ -18,7 +18,9 @@ import math
 import numpy as np
 
 from ..ompl_plugin.compat import ob, og, ou, set_pose
+from ..ompl_plugin.objective import WeightedLengthObjective
 from ..ompl_plugin.state_space import GeometricReedsSheppStateSpace
+from ..rs.cost import Cost
 from ..world.collision import World
 from . import kernel as K
 from .core import RRTstarCore, RRTstarSettings
@@ -114,8 +116,10 @@ class ReedsSheppRRTstar(ob.Planner):
         bounds = (b.low[0], b.high[0], b.low[1], b.high[1])
         step_range = self.range if self.range > 0 else \
             RANGE_OF_EXTENT * self._space.getMaximumExtent()
+        cost, backwards = self._weights()
         settings = RRTstarSettings(range=step_range, goal_bias=self.goal_bias,
-                                   rewire_factor=self.rewire_factor)
+                                   rewire_factor=self.rewire_factor, cost=cost,
+                                   backwards=backwards)
         seed = self.seed if self.seed is not None else ou.RNG().uniformInt(1, 2**31 - 2)
         return RRTstarCore(obstacles(*self._world.prefilter_arrays), bounds,
                            self._space.turning_radius, self._step, settings, seed,
@@ -145,11 +149,26 @@ class ReedsSheppRRTstar(ob.Planner):
                             f"{type(goal).__name__}")
         self._core.set_goals(np.array(poses, dtype=float).reshape(-1, 3), goal.getThreshold())
         if pdef.hasOptimizationObjective():
+            if self._weights() != (self._core.settings.cost, self._core.settings.backwards):
+                raise ValueError("objective: its weights changed since the tree was grown "
+                                 "(call clear() first)")
             objective = pdef.getOptimizationObjective()
-            if not isinstance(objective, ob.PathLengthOptimizationObjective):
-                raise TypeError(f"objective: {self.getName()} optimises path length, got "
-                                f"{type(objective).__name__}")
             self._core.params[K.COST_TOL] = objective.getCostThreshold().value()
+
+    def _weights(self) -> tuple[Cost, bool]:
+        """``(cost, backwards)`` of the problem's objective: the length, or the shortest words
+        priced by a :class:`WeightedLengthObjective`; other objectives are refused."""
+        pdef = self.getProblemDefinition()
+        if pdef is None or not pdef.hasOptimizationObjective():
+            return Cost(), False
+        objective = pdef.getOptimizationObjective()
+        if isinstance(objective, WeightedLengthObjective) and objective.shortest_word:
+            cost, backwards = objective.shortest_word
+            return (cost or Cost()), bool(backwards)
+        if type(objective) is ob.PathLengthOptimizationObjective:
+            return Cost(), False
+        raise TypeError(f"objective: {self.getName()} optimises path length or shortest words "
+                        f"priced by a cost, got {type(objective).__name__}")
 
     def solve(self, ptc):
         pdef = self.getProblemDefinition()

@@ -20,11 +20,19 @@ from .compat import ob
 
 
 class WeightedLengthObjective(ob.PathLengthOptimizationObjective):
-    """Path length with weighted edges; ``edge_cost(s1, s2) -> float`` (metres)."""
+    """Path length with weighted edges; ``edge_cost(s1, s2) -> float`` (metres).
 
-    def __init__(self, si, edge_cost: Callable[[object, object], float]):
+    ``shortest_word``: ``(cost, backwards)`` when ``edge_cost`` is the shortest word's cost
+    under that :class:`rs_ompl.Cost`, driven ``s2 -> s1`` when ``backwards`` (a tree grown
+    from the goal); compiled planners price their edges with it (``None``: another edge
+    cost, which they refuse).
+    """
+
+    def __init__(self, si, edge_cost: Callable[[object, object], float],
+                 shortest_word: tuple | None = None):
         super().__init__(si)
         self._edge_cost = edge_cost
+        self.shortest_word = shortest_word
         self.motion_costs = 0
 
     def motionCost(self, s1, s2):  # noqa: N802 - OMPL's name

@@ -307,7 +307,7 @@ def objective(problem: Problem):
         a, b = state_pose(s1), state_pose(s2)
         return shortest_word_cost(*((b, a) if backwards else (a, b)), r, reverse, cusp)
 
-    return WeightedLengthObjective(problem.si, edge_cost)
+    return WeightedLengthObjective(problem.si, edge_cost, (problem.cost, backwards))
 
 
 def check_cost(cost, optimize) -> None:

@@ -29,13 +29,13 @@ def _build_kernels(sources: int):
     cache, because they take in the solver of another file."""
 
     @njit(cache=True)
-    def summary_one(x0, y0, t0, x1, y1, t1, radius, reverse, cusp):
-        """``(cost, first gear, last gear)`` of the shortest word; NaN cost outside the
-        domain."""
+    def split_one(x0, y0, t0, x1, y1, t1, radius):
+        """``(forward, backward, gear changes, first gear, last gear)`` of the shortest word
+        (metres; gears +1 / -1); NaN lengths outside the domain."""
         k, code, _, l0, l1, l2, l3, l4, _, _, flip = solve(x0, y0, t0, x1, y1, t1, radius,
                                                            True)
         if k == 0 or sources < 0:  # (sources is never negative)
-            return np.nan, 0, 0
+            return np.nan, np.nan, 0, 0, 0
         f = 1 if flip else 0
         lengths = (l0, l1, l2, l3, l4)
         forward = backward = 0.0
@@ -53,6 +53,13 @@ def _build_kernels(sources: int):
                 if g0 == 0:
                     g0 = g
                 gl = g
+        return forward, backward, cusps, g0, gl
+
+    @njit(cache=True)
+    def summary_one(x0, y0, t0, x1, y1, t1, radius, reverse, cusp):
+        """``(cost, first gear, last gear)`` of the shortest word; NaN cost outside the
+        domain."""
+        forward, backward, cusps, g0, gl = split_one(x0, y0, t0, x1, y1, t1, radius)
         return forward + reverse * backward + cusp * cusps, g0, gl
 
     @njit(cache=True)
@@ -73,10 +80,13 @@ def _build_kernels(sources: int):
                     last[i] = gears[s]
         return cost, first, last
 
-    return summary_one, weighted_kernel
+    return split_one, summary_one, weighted_kernel
 
 
-_summary_one, _weighted = _build_kernels(KERNEL_SOURCES)
+# shortest_split(x0, y0, t0, x1, y1, t1, radius) -> (forward m, backward m, gear changes,
+# first gear, last gear) of the shortest word, compiled (the compiled planner prices its
+# edges with it)
+shortest_split, _summary_one, _weighted = _build_kernels(KERNEL_SOURCES)
 
 
 def shortest_word_cost(start, goal, turning_radius: float, reverse: float = 1.0,
