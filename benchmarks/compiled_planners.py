@@ -18,7 +18,8 @@ run, configurations interleaved so that they share the machine's load:
 
 All plan on the same problem: the planner's ends chosen as plan(grow_from="auto") does, the
 world padded by half the default resolution, motions checked at the default path step, range
-1.5 turning radii, goal bias 0.2, r-disc rewiring; no tight-end stage, no simplification.
+1.5 turning radii, goal bias 0.2, r-disc rewiring, the path-length objective; no tight-end
+stage, no simplification, no optimizer.
 Each run first warms the compiled code (numba's cache) outside the timed part. Recorded:
 iterations, vertices, time to the first solution, length at the end, success, and for
 ``--iterations N`` (equal iterations: ``max_iterations`` with a generous time limit) the same.
@@ -84,8 +85,10 @@ def _run_plan(scene_file: str, planner: str, seed: int, time_limit: float,
     _warm(scene)
     limit = EQUAL_ITERATIONS_TIME if iterations else time_limit
     t0 = time.perf_counter()
+    # the path length for both (plan()'s default parking cost would make OMPL's RRT* call a
+    # Python objective per edge) and no optimizer: the planners alone
     result = plan(scene, planner, limit, "geometric", seed=seed, simplify=False,
-                  tight_end=False, max_iterations=iterations)
+                  tight_end=False, max_iterations=iterations, cost=None, optimize=False)
     wall = time.perf_counter() - t0
     stats = result.stats
     return {"iterations": stats.get("iterations"), "vertices": stats.get("vertices"),
