@@ -341,25 +341,52 @@ def optimize(paths: list[Path], steering: Steering, check: EdgeCheck,
 # planning_time); with max_iterations and a generous limit, its rounds and seed bound it.
 OPTIMIZE_SHARE = 0.2
 # Of the planner's vertices handed to optimize_solution, at most this many become nodes of the
-# wide round (the ways around an obstacle that the found path does not pass near).
+# wide round (the ways around an obstacle that the found path does not pass near): this share
+# of them the vertices with the least lower bound of a path through them, the rest a
+# fixed-seed sample of the others.
 TREE_NODES = 120
+PROMISING_SHARE = 0.5
+
+
+def tree_nodes(extra: np.ndarray, start, goal, radius: float, bound: float,
+               count: int | None = None) -> np.ndarray:
+    """At most ``count`` (default :data:`TREE_NODES`) of the planner's vertices ``extra``
+    ``(K, 3)`` for the wide round.
+
+    Only vertices ``v`` with ``d(start, v) + d(v, goal) < bound`` (Reeds-Shepp distances,
+    metres) can lie on a path cheaper than ``bound``: every path through ``v`` is at least
+    that long, and its weighted cost at least its length (``reverse >= 1``, ``cusp >= 0``).
+    Of those, :data:`PROMISING_SHARE` of ``count`` with the least such sum (ties by index),
+    the rest a fixed-seed sample of the others, in index order.
+    """
+    count = TREE_NODES if count is None else count
+    extra = np.asarray(extra, dtype=float).reshape(-1, 3)
+    through = distances(start, extra, radius) + distances(extra, goal, radius)
+    eligible = np.flatnonzero(through < bound)
+    if len(eligible) <= count:
+        return extra[eligible]
+    ranked = eligible[np.argsort(through[eligible], kind="stable")]
+    best = ranked[:int(PROMISING_SHARE * count)]
+    rest = ranked[len(best):]
+    pick = np.random.default_rng(OptimizeSettings.seed).choice(len(rest), count - len(best),
+                                                               replace=False)
+    return extra[np.sort(np.concatenate([best, rest[pick]]))]
 
 
 def optimize_solution(curves: list[Path], cost: Cost, planning_check: tuple, stage,
                       valid, deadline: float, extra=None) -> tuple[list[Path], dict]:
     """:func:`optimize` on a solution's curves for :func:`rs_ompl.plan`: new edges are free by
     the planner's check ``planning_check`` (``(any_invalid, step)``) or, when the tight-end
-    stage ran, by its finer one; ``extra``: more nodes (the planner's vertices, of which a
-    fixed-seed sample of at most :data:`TREE_NODES`); returns the curves and the optimizer's
+    stage ran, by its finer one; ``extra``: more nodes (the planner's vertices, of which at
+    most :data:`TREE_NODES`, chosen by :func:`tree_nodes`); returns the curves and the optimizer's
     statistics."""
     checks = [planning_check]
     if stage is not None and stage.checks is not None:
         checks.append((stage.checks.move.any_invalid, stage.checks.move.step))
     steering = Steering(curves[0].turning_radius, cost)
-    if extra is not None and len(extra) > TREE_NODES:  # a fixed-seed sample of them
-        pick = np.random.default_rng(OptimizeSettings.seed).choice(len(extra), TREE_NODES,
-                                                                   replace=False)
-        extra = np.asarray(extra)[np.sort(pick)]
+    if extra is not None and len(extra):
+        extra = tree_nodes(extra, curves[0].start, curves[-1].goal, steering.radius,
+                           chain_cost(curves, cost))
     out = optimize(curves, steering, EdgeCheck(tuple(checks)), valid, deadline, extra=extra)
     stats = {"optimizer_cost_before": out.cost_before, "optimizer_cost_after": out.cost_after,
              "optimizer_rounds": out.rounds, "optimizer_checks": out.checks,
