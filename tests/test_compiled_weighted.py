@@ -132,3 +132,28 @@ def test_unit_weights_grow_the_length_tree():
 def test_settings_refuse_a_cost_that_is_not_one():
     with pytest.raises(TypeError, match="cost"):
         RRTstarSettings(range=1.0, cost=(1.0, 2.0))
+
+
+def _rule_case(new_cost, arrival_flips, has_child, cusp=3.0):
+    """_rewired_cost for neighbour u (cost 10, reached forward) through a new vertex v (reached
+    in no gear) by an edge of cost 2 whose curve v -> u ends forward or, flipped, backward."""
+    from rs_ompl.compiled.index import grid_of
+
+    t = K.new_tree(8, grid_of(np.array([0.0, 10.0, 0.0, 10.0]), 1.0), 1)
+    p = np.zeros(11)
+    p[K.REVERSE], p[K.CUSP] = 1.0, cusp
+    u, v = 1, 2
+    t.cost[u], t.gear_last[u], t.gear_last[v] = 10.0, 1, 0
+    t.child[u] = 3 if has_child else -1
+    t.nbh[0], t.nbh_out[0], t.nbh_gl[0] = u, 2.0, 1
+    t.nbh_g0[0] = 1 if arrival_flips else -1  # the curve v -> u ends in gear -nbh_g0
+    return K._rewired_cost(t, p, 0, v, new_cost)
+
+
+def test_a_rewiring_that_changes_the_arrival_gear_must_gain_a_cusp():
+    """Otherwise the children of the rewired vertex could pay a new cusp: costs would rise."""
+    assert _rule_case(7.0, arrival_flips=False, has_child=True) == 9.0  # same gear: any gain
+    assert _rule_case(7.0, arrival_flips=True, has_child=True) == np.inf  # gains 1 < 3
+    assert _rule_case(4.0, arrival_flips=True, has_child=True) == 6.0  # gains 4 >= 3
+    assert _rule_case(7.0, arrival_flips=True, has_child=False) == 9.0  # no child to pay
+    assert _rule_case(8.5, arrival_flips=False, has_child=True) == np.inf  # no gain at all

@@ -17,6 +17,7 @@ from rs_ompl.planning.optimize import (
     chain_cost,
     cheapest_chain,
     optimize,
+    tree_nodes,
 )
 from rs_ompl.rs.cost import Cost
 from rs_ompl.rs.path import Path, Segment, advance
@@ -367,7 +368,7 @@ def test_wide_round_takes_a_way_the_path_does_not_pass_near():
 
 def test_plan_hands_the_planners_vertices_to_the_wide_round(monkeypatch):
     """plan() gives the optimizer the planner's tree vertices, and the optimizer takes a
-    fixed-seed sample of at most TREE_NODES of them."""
+    choice of at most TREE_NODES of them (tree_nodes)."""
     import rs_ompl.planning.optimize as opt
     from rs_ompl.planning import plan
 
@@ -386,3 +387,26 @@ def test_plan_hands_the_planners_vertices_to_the_wide_round(monkeypatch):
     assert result.stats["vertices"] > opt.TREE_NODES  # so the sample was cut to TREE_NODES
     assert len(seen[0]) == opt.TREE_NODES
     assert len({tuple(p) for p in seen[0]}) == len(seen[0])  # distinct vertices
+
+
+def test_tree_nodes_keeps_the_vertices_a_cheaper_path_can_pass():
+    """Only vertices with d(start, v) + d(v, goal) below the bound; the least such half of
+    the count, the rest sampled from the others; none twice; fewer eligible: all of them."""
+    from rs_ompl.rs.solver import distances
+
+    rng = np.random.default_rng(5)
+    start, goal, r = (0.0, 0.0, 0.0), (10.0, 0.0, 0.0), 2.0
+    extra = np.column_stack([rng.uniform(-15, 25, (3000, 2)), rng.uniform(-np.pi, np.pi, 3000)])
+    extra[:2, :] = [(5.0, 0.0, 0.0), (5.0, 0.1, 0.0)]  # on the straight way: least bounds
+    through = distances(start, extra, r) + distances(extra, goal, r)
+    bound = float(np.quantile(through, 0.3))
+    got = tree_nodes(extra, start, goal, r, bound, count=40)
+    assert len(got) == 40 and len({tuple(p) for p in got}) == 40
+    index = [int(np.flatnonzero((extra == p).all(axis=1))[0]) for p in got]
+    assert all(through[i] < bound for i in index)
+    least = set(np.argsort(through, kind="stable")[:20].tolist())
+    assert least <= set(index) and {0, 1} <= set(index)
+    assert index == sorted(index)  # in the planner's order
+    assert max(through[i] for i in index) > sorted(through)[60]  # not only the least ones
+    few = tree_nodes(extra, start, goal, r, float(np.sort(through)[9]) + 1e-12, count=40)
+    assert len(few) == 10
