@@ -79,9 +79,17 @@ def test_the_notice_comes_once_at_the_first_compilation_and_not_for_cache_loads(
 def test_warm_up_runs_once_per_process_and_a_warm_cache_prints_nothing():
     warm_up(stream=None)  # writes the cache if this run had not yet
     assert warm_up(stream=None) == 0.0
+    from rs_ompl.compiled.core import warm_up as warm_compiled
+
+    warm_compiled()
+    # a second process: the solver's kernels and the compiled planner's load from the cache
     out = subprocess.run([sys.executable, "-c", "import io, sys\n"
-                          "from rs_ompl.warmup import warm_up\n"
+                          "from numba.core import event\n"
+                          "from rs_ompl.warmup import CompileNotice, warm_up\n"
+                          "from rs_ompl.compiled.core import warm_up as warm_compiled\n"
                           "buf = io.StringIO(); warm_up(stream=buf)\n"
+                          "with event.install_listener('numba:compile', CompileNotice(buf)):\n"
+                          "    warm_compiled()\n"
                           "sys.stdout.write(buf.getvalue())"],
                          cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr[-3000:]

@@ -24,9 +24,9 @@ from .words import GEAR as _GEAR
 from .words import INDEX as _INDEX
 
 
-def _build_kernels(sources: int):
-    """The compiled kernels; ``sources`` (:data:`rs_ompl.rs.jit.KERNEL_SOURCES`) keys their
-    cache, because they take in the solver of another file."""
+def _build_split(sources: int):
+    """The compiled gear count; ``sources`` (:data:`rs_ompl.rs.jit.KERNEL_SOURCES`) keys its
+    cache, because it takes in the solver of another file."""
 
     @njit(cache=True)
     def split_one(x0, y0, t0, x1, y1, t1, radius):
@@ -55,11 +55,25 @@ def _build_kernels(sources: int):
                 gl = g
         return forward, backward, cusps, g0, gl
 
+    return split_one
+
+
+# shortest_split(x0, y0, t0, x1, y1, t1, radius) -> (forward m, backward m, gear changes,
+# first gear, last gear) of the shortest word, compiled (the compiled planner prices its
+# edges with it). A module global, so that the kernels below that call it stay cacheable (a
+# compiled function in a closure cell would make numba compile them in every process).
+shortest_split = _build_split(KERNEL_SOURCES)
+
+
+def _build_kernels(sources: int):
+    """The compiled kernels; ``sources`` (:data:`rs_ompl.rs.jit.KERNEL_SOURCES`) keys their
+    cache, because they take in the solver of another file."""
+
     @njit(cache=True)
     def summary_one(x0, y0, t0, x1, y1, t1, radius, reverse, cusp):
         """``(cost, first gear, last gear)`` of the shortest word; NaN cost outside the
         domain."""
-        forward, backward, cusps, g0, gl = split_one(x0, y0, t0, x1, y1, t1, radius)
+        forward, backward, cusps, g0, gl = shortest_split(x0, y0, t0, x1, y1, t1, radius)
         return forward + reverse * backward + cusp * cusps, g0, gl
 
     @njit(cache=True)
@@ -80,13 +94,10 @@ def _build_kernels(sources: int):
                     last[i] = gears[s]
         return cost, first, last
 
-    return split_one, summary_one, weighted_kernel
+    return summary_one, weighted_kernel
 
 
-# shortest_split(x0, y0, t0, x1, y1, t1, radius) -> (forward m, backward m, gear changes,
-# first gear, last gear) of the shortest word, compiled (the compiled planner prices its
-# edges with it)
-shortest_split, _summary_one, _weighted = _build_kernels(KERNEL_SOURCES)
+_summary_one, _weighted = _build_kernels(KERNEL_SOURCES)
 
 
 def shortest_word_cost(start, goal, turning_radius: float, reverse: float = 1.0,
