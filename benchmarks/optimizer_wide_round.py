@@ -1,7 +1,8 @@
 """The optimizer's wide round, side by side (issue 15): one process per run.
 
     python benchmarks/optimizer_wide_round.py [--scenes NAME ...] [--seeds 3] [--time 10]
-        [--tree 0 120] [--choice least sample] [--share 0.2 0.4] [--max-iterations N]
+        [--tree 0 120] [--choice least sample] [--share 0.2 0.4] [--goal-shots 1 0]
+        [--max-iterations N]
         [--out optimizer_wide_round.jsonl]
 
 Each run: ``plan(scene, "rrtstar", time, seed=s, max_iterations=N)`` with the default cost,
@@ -12,7 +13,9 @@ for every combination of
   :func:`rs_ompl.planning.optimize.tree_nodes`: only those a cheaper path can pass, half of
   them by the least bound) or ``sample`` (the choice before it: a fixed-seed sample of all
   vertices, kept here as the baseline);
-* ``--share``: ``OPTIMIZE_SHARE``, the optimizer's share of the time limit.
+* ``--share``: ``OPTIMIZE_SHARE``, the optimizer's share of the time limit;
+* ``--goal-shots``: ``GOAL_SHOTS`` (1: every node joined to the goal at any distance; 0: only
+  within the reach, as before).
 
 One JSON line per run (cusps, length, weighted cost, planning and optimizer seconds and rounds,
 the cost before the optimizer). With ``--max-iterations`` and a generous ``--time`` the planner's
@@ -36,6 +39,7 @@ import rs_ompl.planning.optimize as opt
 spec = json.loads(sys.argv[1])
 opt.TREE_NODES = spec["tree"]
 facade.OPTIMIZE_SHARE = spec["share"]
+opt.GOAL_SHOTS = bool(spec["goal_shots"])
 if spec["choice"] == "sample":  # the choice before tree_nodes: a sample of all vertices
     def sample(extra, start, goal, radius, bound, count=None):
         extra = np.asarray(extra, dtype=float).reshape(-1, 3)
@@ -69,14 +73,17 @@ def main() -> None:
     ap.add_argument("--tree", type=int, nargs="+", default=[120])
     ap.add_argument("--choice", nargs="+", default=["least"], choices=["least", "sample"])
     ap.add_argument("--share", type=float, nargs="+", default=[0.2])
+    ap.add_argument("--goal-shots", type=int, nargs="+", default=[1], choices=[0, 1])
     ap.add_argument("--max-iterations", type=int, default=None)
     ap.add_argument("--out", default="optimizer_wide_round.jsonl")
     args = ap.parse_args()
     with open(args.out, "a") as out:
-        for seed, scene, tree, choice, share in itertools.product(
-                range(1, args.seeds + 1), args.scenes, args.tree, args.choice, args.share):
+        for seed, scene, tree, choice, share, shots in itertools.product(
+                range(1, args.seeds + 1), args.scenes, args.tree, args.choice, args.share,
+                args.goal_shots):
             spec = {"scene": scene, "seed": seed, "tree": tree, "choice": choice,
-                    "share": share, "time": args.time, "max_iterations": args.max_iterations}
+                    "share": share, "goal_shots": shots, "time": args.time,
+                    "max_iterations": args.max_iterations}
             proc = subprocess.run([sys.executable, "-c", WORKER, json.dumps(spec)],
                                   capture_output=True, text=True, check=False)
             line = (proc.stdout.strip().splitlines() or ["{}"])[-1]

@@ -410,3 +410,21 @@ def test_tree_nodes_keeps_the_vertices_a_cheaper_path_can_pass():
     assert max(through[i] for i in index) > sorted(through)[60]  # not only the least ones
     few = tree_nodes(extra, start, goal, r, float(np.sort(through)[9]) + 1e-12, count=40)
     assert len(few) == 10
+
+
+def test_every_node_is_joined_to_the_goal_at_any_distance():
+    """The analytic expansion: the input detours 10 m off the line from start to goal, beyond
+    the local rounds' reach (4 turning radii) and the perturbations; the straight shot from
+    the start to the goal (30 m, free in an empty world) is found only through the edge from a
+    node to the goal that is longer than the reach."""
+    from rs_ompl.rs.solver import shortest_path
+
+    cost = Cost(1.0, 3.0)
+    way = [(0.0, 0.0, 0.0), (8.0, 10.0, 0.0), (22.0, 10.0, 0.0), (30.0, 0.0, 0.0)]
+    paths = [shortest_path(a, b, 1.0) for a, b in itertools.pairwise(way)]
+    out = optimize(paths, Steering(1.0, cost), EdgeCheck(((lambda p: False, 0.05),)),
+                   lambda p: np.ones(len(p), bool), time.perf_counter() + 120.0,
+                   OptimizeSettings())
+    assert chain_cost(paths, cost) > 35.0
+    assert out.cost_after == pytest.approx(30.0, abs=1e-9)
+    assert out.paths[-1].goal == pytest.approx(way[-1], abs=1e-9)

@@ -3,7 +3,8 @@
 In the spirit of Vlasák, Sojka and Hanzálek (2019, Dijkstra optimisation over the RRT* graph):
 the nodes are the found path's vertices, its poses every ``spacing`` metres, and random
 perturbations of those (valid poses only); an edge is the exact weighted steering curve
-between two nodes (:class:`Steering`: :func:`rs_ompl.shortest_path` with the cost), paid at
+between two nodes near each other, and from every node to the goal at any distance (Hybrid
+A*'s analytic expansion) (:class:`Steering`: :func:`rs_ompl.shortest_path` with the cost), paid at
 its weighted cost (forward metres + ``reverse`` x backward metres + ``cusp`` x gear changes).
 A node is reached *with a gear* (that of the last segment that arrived) and the curve out of
 it is the least-cost one for that arrival gear, so a cusp at a junction (arriving backward,
@@ -36,6 +37,11 @@ from ..rs.solver import distances, shortest_path
 from ..rs.word_summary import weighted_summaries
 
 GEARS = (1, -1)  # gear index 0: arrived forward, 1: arrived backward
+# Every node is also joined to the goal at any distance (Hybrid A*'s analytic expansion: the
+# direct shot to the goal, often free where the found path detoured). On 16 paired runs
+# (benchmarks/results/optimizer_goal_shots.json) it took TPCAP Case 10 seed 1 from 3 cusps
+# (58.4 m of cost) to 0 (27.9 m) and changed no other result.
+GOAL_SHOTS = True
 
 
 @dataclass(frozen=True)
@@ -124,7 +130,7 @@ def _build_graph(nodes: np.ndarray, steering: Steering, reach: float, target: in
     n = len(nodes)
     i, j = (k.ravel() for k in np.meshgrid(np.arange(n), np.arange(n), indexing="ij"))
     gap = np.hypot(nodes[i, 0] - nodes[j, 0], nodes[i, 1] - nodes[j, 1])
-    near = (gap <= reach) & (i != j)
+    near = ((gap <= reach) | ((j == target) & GOAL_SHOTS)) & (i != j)
     cost = np.full((2, n, n), np.inf)
     last = np.full((2, n, n), -1, np.int64)
     for g, gear in enumerate(GEARS):
