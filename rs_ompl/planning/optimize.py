@@ -52,7 +52,9 @@ class OptimizeSettings:
     poses around each (normal, ``sigma_xy`` metres, ``sigma_yaw`` radians); ``max_nodes``:
     nodes at most per round; ``reach_radii``: only nodes at most this many turning radii
     apart are joined; ``max_rounds``: rounds at most; ``min_gain``: a round that gains less
-    (metres of weighted cost) ends the search; ``seed``: of the perturbations."""
+    (metres of weighted cost) ends the search; ``wide_gain``: before the wide round, a local
+    round that gains less than this (metres) ends the local rounds; ``seed``: of the
+    perturbations."""
 
     spacing: float = 1.0
     perturbations: int = 2
@@ -61,6 +63,7 @@ class OptimizeSettings:
     max_nodes: int = 240
     reach_radii: float = 4.0
     max_rounds: int = 5
+    wide_gain: float = 0.05
     min_gain: float = 0.05
     seed: int = 20261217
 
@@ -326,6 +329,9 @@ def optimize(paths: list[Path], steering: Steering, check: EdgeCheck,
         if k == 2 and gained < settings.min_gain:
             break  # the wide round gained nothing: the local rounds would repeat themselves
         gained = 0.0
+        # before a wide round, local rounds that gain less than wide_gain give way to it
+        stop = settings.min_gain if k or len(phases) == 1 else \
+            max(settings.min_gain, settings.wide_gain)
         for _ in range(1 if wide else settings.max_rounds):
             if not best or time.perf_counter() >= deadline:
                 break
@@ -338,7 +344,7 @@ def optimize(paths: list[Path], steering: Steering, check: EdgeCheck,
             gained = best_cost - cost
             if gained > 0.0:
                 best, best_cost = found, cost
-            if gained < settings.min_gain:
+            if gained < stop:
                 break
     return OptimizeResult(best, before, best_cost, rounds, len(memo), time.perf_counter() - t0)
 
