@@ -1,16 +1,15 @@
-"""Exact nearest and near neighbours under the Reeds-Shepp metric, without solving for every
-vertex: a grid over positions and a lower bound of the metric.
+"""Exact nearest, k-nearest and near neighbours under the Reeds-Shepp metric, without
+solving for every vertex: a grid over positions and a lower bound of the metric.
 
 The shortest path between two poses is no shorter than the straight line between their
 positions, nor than ``r |wrap(yaw1 - yaw0)|`` (the heading turns at most 1/r per metre); a
-vertex whose bound exceeds the best distance found so far (nearest) or the radius (near)
-cannot be a neighbour, and only the others are solved exactly. Each cell keeps its vertices
-in ``HEADING_BINS`` lists by heading, so whole lists are skipped on the heading bound too.
-Cells are visited in rings around the query's cell, nearest rings first, until a ring's
-distance exceeds the best. Ties
-are broken by vertex index (the lower wins, and comes first), as brute force over the
-vertices in index order does. Also a seeded random number generator (SplitMix64).
-"""
+vertex whose bound exceeds the ``k``-th best distance found so far (nearest: ``k = 1``) or
+the radius (near) cannot be a neighbour, and only the others are solved exactly. Each cell
+keeps its vertices in ``HEADING_BINS`` lists by heading, so whole lists are skipped on the
+heading bound too. Cells are visited in rings around the query's cell, nearest rings first,
+until a ring's distance exceeds the best. Ties are broken by vertex index (the lower wins,
+and comes first), as brute force over the vertices in index order does. Also a seeded
+random number generator (SplitMix64)."""
 
 from __future__ import annotations
 
@@ -20,6 +19,7 @@ import numpy as np
 
 from ..rs.angles import wrap_angle
 from ..rs.geometric import distance_one
+from .heap import heap_pop, heap_push
 from .jitkey import kjit
 
 # The bound is shrunk by this much (relative, plus this many turning radii absolute) so that
@@ -117,57 +117,83 @@ def insert(grid, head, nxt, poses, v):
 
 @kjit
 def nearest(grid, head, nxt, poses, q, radius, cand, cand_lb, counter):
-    """The vertex nearest to pose ``q`` and its distance (``(-1, inf)`` when there is none).
+    """The vertex nearest to pose ``q`` and its distance (``(-1, inf)`` when there is none):
+    :func:`nearest_k` with ``k = 1``."""
+    out, dist = np.empty(1, np.int64), np.empty(1)
+    if nearest_k(grid, head, nxt, poses, q, radius, 1, out, dist, cand, cand_lb, counter) == 0:
+        return -1, math.inf
+    return out[0], dist[0]
 
-    Ring by ring, the vertices whose bound does not exceed the best distance so far are
-    solved in increasing order of their bound (``cand``, ``cand_lb``: scratch of the tree's
-    size), until the next bound exceeds the best; ``counter[0]`` counts exact solves."""
-    best, best_v = math.inf, -1
+
+@kjit
+def nearest_k(grid, head, nxt, poses, q, radius, k, out, dist, cand, cand_lb, counter):
+    """The ``k`` vertices nearest to pose ``q`` (fewer when the tree has fewer), written to
+    ``out`` with their distances in ``dist``, sorted by distance then index (brute force's
+    first ``k`` by ``(distance, index)``); their count.
+
+    Ring by ring, the vertices whose bound does not exceed the ``k``-th best distance so far
+    (infinite while fewer are found) are solved in increasing order of their bound (``cand``,
+    ``cand_lb``: scratch of the tree's size, a heap), until the next bound exceeds it;
+    ``counter[0]`` counts exact solves."""
+    if k <= 0:
+        return 0
+    found, bound = 0, math.inf
     nx, ny = int(grid[3]), int(grid[4])
     qi, qk = cell_xy(grid, q[0], q[1])
     cell = 1.0 / grid[2]
     gaps = np.empty(HEADING_BINS)
     bin_gaps(q[2], radius, gaps)
     for ring in range(max(nx, ny)):
-        if ring > 0 and (ring - 1) * cell * (1.0 - BOUND_SLACK) > best:
+        if ring > 0 and (ring - 1) * cell * (1.0 - BOUND_SLACK) > bound:
             break
         m = 0
-        for k in range(qk - ring, qk + ring + 1):
-            if k < 0 or k >= ny:
+        for kk in range(qk - ring, qk + ring + 1):
+            if kk < 0 or kk >= ny:
                 continue
-            step = 1 if (ring == 0 or k == qk - ring or k == qk + ring) else 2 * ring
+            step = 1 if (ring == 0 or kk == qk - ring or kk == qk + ring) else 2 * ring
             for i in range(qi - ring, qi + ring + 1, step):
-                if i < 0 or i >= nx:
-                    continue
-                gap = cell_gap(grid, i, k, q[0], q[1])
-                if gap > best:
+                if i < 0 or i >= nx or cell_gap(grid, i, kk, q[0], q[1]) > bound:
                     continue
                 for h in range(HEADING_BINS):
-                    if gaps[h] > best:
-                        continue
-                    v = head[(k * nx + i) * HEADING_BINS + h]
-                    while v >= 0:
-                        lb = lower_bound(q, poses[v], radius)
-                        if lb <= best:
-                            cand[m], cand_lb[m] = v, lb
-                            m += 1
-                        v = nxt[v]
-        while m > 0:  # the candidate of least bound next (no allocation, few are solved)
-            t = 0
-            for u in range(1, m):
-                if cand_lb[u] < cand_lb[t]:
-                    t = u
-            lb, v = cand_lb[t], cand[t]
-            m -= 1
-            cand_lb[t], cand[t] = cand_lb[m], cand[m]
-            if lb > best:
+                    if gaps[h] <= bound:
+                        m = _bounded(head[(kk * nx + i) * HEADING_BINS + h], nxt, poses, q,
+                                     radius, bound, cand, cand_lb, m)
+        while m > 0:  # the candidate of least bound next
+            lb, v, m = heap_pop(cand_lb, cand, m)
+            if lb > bound:
                 break
             counter[0] += 1
             d = distance_one(poses[v, 0], poses[v, 1], poses[v, 2], q[0], q[1], q[2], radius,
                              True)
-            if d < best or (d == best and v < best_v):
-                best, best_v = d, v
-    return best_v, best
+            found = _keep(out, dist, found, k, v, d)
+            if found == k:
+                bound = dist[k - 1]
+    return found
+
+
+@kjit
+def _bounded(v, nxt, poses, q, radius, bound, cand, cand_lb, m):
+    """Push the vertices of one list (from vertex ``v``) whose bound is at most ``bound``
+    onto the candidate heap of size ``m``; its new size."""
+    while v >= 0:
+        lb = lower_bound(q, poses[v], radius)
+        if lb <= bound:
+            m = heap_push(cand_lb, cand, m, lb, v)
+        v = nxt[v]
+    return m
+
+
+@kjit
+def _keep(out, dist, found, k, v, d):
+    """Insert ``(d, v)`` into the sorted best ``found`` of at most ``k``; the new count."""
+    if found == k and (d > dist[k - 1] or (d == dist[k - 1] and v > out[k - 1])):
+        return found
+    j = found if found < k else k - 1
+    while j > 0 and (dist[j - 1] > d or (dist[j - 1] == d and out[j - 1] > v)):
+        out[j], dist[j] = out[j - 1], dist[j - 1]
+        j -= 1
+    out[j], dist[j] = v, d
+    return min(found + 1, k)
 
 
 @kjit
