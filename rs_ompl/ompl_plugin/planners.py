@@ -12,8 +12,10 @@ PLANNERS = {
 }
 # The planners of rs_ompl.compiled (their whole loop compiled; ob.Planner subclasses), on our
 # space ("geometric") only: they plan on our metric and curves.
-COMPILED_PLANNERS = {"rs-rrtstar": "RSRRTstar"}
+COMPILED_PLANNERS = {"rs-rrtstar": "RSRRTstar", "rs-prmstar": "RSPRMstar"}
 PLANNERS.update(COMPILED_PLANNERS)
+# Planners that minimise the path length only: plan(cost=...) must be None (or Cost()).
+LENGTH_ONLY_PLANNERS = ("rs-prmstar",)
 # plan(space=...): ours; OMPL's ReedsSheppStateSpace and its own curve with our batched motion
 # check; OMPL's space with the motion validator OMPL installs for it (ReedsSheppMotionValidator).
 SPACES = ("geometric", "ompl-batched", "ompl")

@@ -77,7 +77,7 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     the gear changes between edges. The kernels are compiled or loaded
     (:func:`rs_ompl.warmup.warm_up`) before the clock starts.
     """
-    check_cost(cost, optimize)
+    check_cost(cost, optimize, planner)
     scene = validated_scene(scene, planner, time_limit, space, resolution, grow_from, seed)
     check_max_iterations(max_iterations)
     warm_up()  # before the clock: a fresh install's compilation is not planning time

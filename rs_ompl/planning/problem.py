@@ -23,6 +23,7 @@ from ..ompl_plugin.objective import WeightedLengthObjective
 from ..ompl_plugin.ompl_curve import OmplCurveMotionValidator
 from ..ompl_plugin.planners import (
     COMPILED_PLANNERS,
+    LENGTH_ONLY_PLANNERS,
     MAX_SEED,
     MAX_TIME_LIMIT,
     PARKING_CUSP,
@@ -310,10 +311,15 @@ def objective(problem: Problem):
     return WeightedLengthObjective(problem.si, edge_cost)
 
 
-def check_cost(cost, optimize) -> None:
-    """``cost`` must be a :class:`rs_ompl.Cost` (or None: the length), ``optimize`` a bool."""
+def check_cost(cost, optimize, planner: str | None = None) -> None:
+    """``cost`` must be a :class:`rs_ompl.Cost` (or None: the length), ``optimize`` a bool;
+    a planner of :data:`LENGTH_ONLY_PLANNERS` takes only the length (``None`` or
+    ``Cost()``)."""
     if cost is not None and not isinstance(cost, Cost):
         raise TypeError(f"cost must be a rs_ompl.Cost or None, got {cost!r}")
+    if planner in LENGTH_ONLY_PLANNERS and cost is not None and not cost.is_length:
+        raise ValueError(f"cost: planner {planner!r} minimises path length only, got {cost}; "
+                         "pass cost=None (command line: --reverse-penalty 1 --cusp-penalty 0)")
     if not isinstance(optimize, bool):
         raise TypeError(f"optimize must be True or False, got {optimize!r}")
 
@@ -356,11 +362,7 @@ def attach_planner(problem: Problem, scene: Scene, planner: str, params: dict | 
     chosen = {**planner_params(scene), **PLANNER_FIXES.get(planner, {}), **(params or {})}
     refuse_crashing_params(planner, chosen)
     if planner in COMPILED_PLANNERS:
-        from ..compiled.core import warm_up
-        from ..compiled.planner import ReedsSheppRRTstar
-
-        warm_up()  # before the clock, as rs_ompl.warmup for the other kernels
-        algo = ReedsSheppRRTstar(problem.si, problem.world, problem.step)
+        algo = compiled_planner(planner, problem)
         check_params(planner, params or {}, algo)
         algo.set_params(chosen)
     else:
@@ -374,6 +376,23 @@ def attach_planner(problem: Problem, scene: Scene, planner: str, params: dict | 
     problem.ss.setup()
     problem.algo = algo
 
+
+
+def compiled_planner(planner: str, problem: Problem):
+    """The compiled planner ``planner`` (a key of :data:`COMPILED_PLANNERS`) on ``problem``,
+    its kernels compiled or loaded first (before the clock, as :mod:`rs_ompl.warmup` for the
+    other kernels)."""
+    if planner == "rs-prmstar":
+        from ..compiled.prm_core import warm_up as warm_prmstar
+        from ..compiled.prm_planner import ReedsSheppPRMstar
+
+        warm_prmstar()
+        return ReedsSheppPRMstar(problem.si, problem.world, problem.step)
+    from ..compiled.core import warm_up
+    from ..compiled.planner import ReedsSheppRRTstar
+
+    warm_up()
+    return ReedsSheppRRTstar(problem.si, problem.world, problem.step)
 
 
 def add_ends(ss, si, space, starts: list, goals: list) -> None:
