@@ -72,3 +72,202 @@ def test_k_nearest_ties_go_to_the_lower_index():
     m = nearest_k(tree.grid, tree.cell_head, tree.cell_next, tree.poses, np.array(pose), R, 3,
                   out, dist, tree.cand, tree.cand_lb, count)
     assert m == 3 and list(out[:3]) == [1, 3, 4] and not dist[:3].any()
+
+
+def _core(name="perpendicular-bay", seed=1):
+    from rs_ompl.compiled.footprint import obstacles
+    from rs_ompl.compiled.prm_core import PRMstarCore
+    from rs_ompl.world.bundled import resolve_scene
+    from rs_ompl.world.collision import World
+    from rs_ompl.world.scene import load_any
+
+    scene = load_any(resolve_scene(name))
+    world = World(scene, padding=0.05)
+    core = PRMstarCore(obstacles(*world.prefilter_arrays), scene.bounds,
+                       scene.vehicle.turning_radius, 0.0436, seed, world.collides)
+    core.add_start(scene.start)
+    core.add_goal(scene.goal)
+    return scene, core
+
+
+def _dijkstra(n, ends, weights, sources):
+    import heapq
+
+    adj = [[] for _ in range(n)]
+    for (a, b), w in zip(ends.tolist(), weights.tolist(), strict=True):
+        adj[a].append((b, w))
+        adj[b].append((a, w))
+    dist = [math.inf] * n
+    heap = [(0.0, s) for s in sources]
+    for s in sources:
+        dist[s] = 0.0
+    while heap:
+        d, u = heapq.heappop(heap)
+        if d > dist[u]:
+            continue
+        for v, w in adj[u]:
+            if d + w < dist[v]:
+                dist[v] = d + w
+                heapq.heappush(heap, (d + w, v))
+    return np.array(dist)
+
+
+def test_roadmap_connects_k_nearest_and_the_search_is_shortest():
+    """Every milestone attempts exactly OMPL's k = ceil((e + e/3) log n) nearest (counted
+    motion checks), its edges go to its k nearest earlier vertices (brute force), each
+    weighted by its length; the path found is a shortest one over the roadmap (Dijkstra)."""
+    from rs_ompl.compiled.prm import neighbours_for
+
+    scene, core = _core()
+    core.run(lambda: False, max_iterations=1500)
+    poses, ends, weights = core.edges()
+    n = core.vertices
+    kc = math.e + math.e / 3
+    assert neighbours_for(kc, 100) == math.ceil(kc * math.log(100))
+    want = sum(min(neighbours_for(kc, i + 1), i) for i in range(n))
+    assert core.counters()["connection_attempts"] == want
+    r = scene.vehicle.turning_radius
+    rng = np.random.default_rng(2)
+    for i in rng.integers(2, n, 25):
+        d = np.array([distance_one(*p, *poses[i], r, True) for p in poses[:i]])
+        k = min(neighbours_for(kc, i + 1), i)
+        allowed = set(np.lexsort((np.arange(i), d))[:k].tolist())
+        mine = ends[ends[:, 1] == i]
+        assert set(mine[:, 0].tolist()) <= allowed
+        assert np.array_equal(weights[ends[:, 1] == i], d[mine[:, 0]])
+    assert core.solved
+    dist = _dijkstra(n, ends, weights, core.starts)
+    assert core.best_cost == pytest.approx(dist[core.goals].min(), rel=1e-12)
+    chain = core.path()
+    assert np.array_equal(chain[0], poses[core.starts[0]])
+    assert np.array_equal(chain[-1], poses[core.goals[0]])
+    length = sum(distance_one(*a, *b, r, True) for a, b in zip(chain, chain[1:], strict=False))
+    assert length == pytest.approx(core.best_cost, rel=1e-12)
+
+
+def test_unconnected_roadmap_gives_the_reachable_vertex_nearest_the_goal():
+    """Few iterations, start and goal apart: the approximate path ends at the vertex of the
+    start's component nearest to the goal (brute force), as OMPL's approximate solution."""
+    scene, core = _core("perpendicular-bay", seed=3)
+    core.run(lambda: False, max_iterations=40)
+    assert not core.solved and not core.connected()
+    poses, ends, weights = core.edges()
+    reach = np.isfinite(_dijkstra(core.vertices, ends, weights, core.starts))
+    r = scene.vehicle.turning_radius
+    to_goal = np.array([distance_one(*p, *scene.goal, r, True) for p in poses])
+    to_goal[~reach] = math.inf
+    assert reach.sum() > 1
+    chain = core.path()
+    assert np.array_equal(chain[0], poses[core.starts[0]])
+    assert np.array_equal(chain[-1], poses[int(np.argmin(to_goal))])
+    assert core.approximate_gap == to_goal.min()
+
+
+def _independent_check(name, result):
+    from rs_ompl.reference.footprint import first_violation, json_obstacles
+    from rs_ompl.world.bundled import resolve_scene
+
+    obstacles_, vehicle, bounds = json_obstacles(resolve_scene(name))
+    return first_violation(result.poses(0.01), obstacles_, vehicle, bounds)
+
+
+def test_plan_solves_and_its_path_passes_the_independent_check():
+    """plan(planner="rs-prmstar", cost=None) with an iteration budget: solved, the budget
+    kept, the path (every edge re-solved and re-checked by plan) free by the independent
+    footprint check; the same seed gives the same path, another seed another one."""
+    from rs_ompl.planning import plan
+
+    runs = [plan("parallel-parking", "rs-prmstar", 120.0, cost=None, max_iterations=1500,
+                 seed=seed) for seed in (1, 1, 2)]
+    first = runs[0]
+    assert first.solved, first.reason
+    assert first.stats["iterations"] <= 1500 and first.stats["vertices"] > 1000
+    assert _independent_check("parallel-parking", first) is None
+    assert np.array_equal(runs[1].poses(0.05), first.poses(0.05))
+    assert runs[1].length == first.length
+    assert runs[2].length != first.length
+
+
+def test_plan_with_a_time_limit_returns_and_reports():
+    """No iteration budget: the time limit ends the run (read between chunks); it reports
+    its iterations."""
+    from rs_ompl.planning import plan
+
+    result = plan("perpendicular-bay", "rs-prmstar", 0.5, cost=None, seed=3,
+                  progress_interval=0.1)
+    assert result.stats["iterations"] > 0
+    assert result.stats["progress"]
+
+
+def test_a_weighted_cost_is_refused():
+    """plan() with its default (weighted) cost: a ValueError naming cost; Cost() (the length)
+    is taken; the planner itself refuses a weighted objective with a TypeError."""
+    from rs_ompl import Cost
+    from rs_ompl.ompl_plugin.objective import WeightedLengthObjective
+    from rs_ompl.planning import plan
+
+    with pytest.raises(ValueError, match="^cost: planner 'rs-prmstar' minimises path length"):
+        plan("parallel-parking", "rs-prmstar", 1.0)
+    assert plan("parallel-parking", "rs-prmstar", 60.0, cost=Cost(), max_iterations=50,
+                seed=1, tight_end=False).stats["iterations"] == 50
+    ss, planner, ob = _simple_setup()
+    ss.setOptimizationObjective(WeightedLengthObjective(ss.getSpaceInformation(),
+                                                        lambda a, b: 1.0))
+    ss.setup()
+    with pytest.raises(TypeError, match="^objective: RSPRMstar optimises path length only, "
+                                        "got WeightedLengthObjective$"):
+        ss.solve(0.2)
+
+
+def _simple_setup(name="parallel-parking", step=0.0436):
+    from rs_ompl.compiled.prm_planner import ReedsSheppPRMstar
+    from rs_ompl.ompl_plugin.compat import ob, og, set_pose
+    from rs_ompl.planning.problem import make_space
+    from rs_ompl.world.bundled import resolve_scene
+    from rs_ompl.world.collision import World
+    from rs_ompl.world.scene import load_any
+
+    scene = load_any(resolve_scene(name))
+    world = World(scene, padding=0.05)
+    space = make_space("geometric", scene)
+    ss = og.SimpleSetup(space)
+    ss.setStateValidityChecker(ob.StateValidityCheckerFn(
+        lambda s: world.is_valid((s.getX(), s.getY(), s.getYaw()))))
+    ends = []
+    for pose in (scene.start, scene.goal):
+        state = ob.State(space)
+        set_pose(state(), pose)
+        ends.append(state)
+    ss.setStartAndGoalStates(*ends)
+    ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(ss.getSpaceInformation()))
+    planner = ReedsSheppPRMstar(ss.getSpaceInformation(), world, step)
+    planner.set_params({"seed": 3})
+    ss.setPlanner(planner)
+    ss.setup()
+    return ss, planner, ob
+
+
+def test_planner_in_simple_setup():
+    """An ob.Planner subclass: SimpleSetup solves with it (a time limit ends the run), its
+    progress properties and planner data are OMPL's PRM's (every edge both ways, weighted
+    by its length); a second solve grows the same roadmap."""
+    ss, planner, ob = _simple_setup()
+    ss.solve(1.0)
+    assert ss.haveExactSolutionPath()
+    props = planner.getPlannerProgressProperties()
+    iterations = int(props["iterations INTEGER"]())
+    assert iterations == planner.iterations > 0
+    assert float(props["best cost REAL"]()) == pytest.approx(ss.getSolutionPath().length(),
+                                                             rel=1e-9)
+    data = ob.PlannerData(ss.getSpaceInformation())
+    planner.getPlannerData(data)
+    core = planner.core
+    assert data.numVertices() == core.vertices
+    assert data.numEdges() == 2 * core.edge_count
+    assert data.numStartVertices() == 1 and data.numGoalVertices() == 1
+    _, ends, weights = core.edges()
+    weight = ob.Cost()
+    assert data.getEdgeWeight(int(ends[0, 1]), int(ends[0, 0]), weight)
+    assert weight.value() == weights[0]
+    ss.solve(0.3)
+    assert planner.iterations > iterations and planner.core is core

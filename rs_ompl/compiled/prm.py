@@ -24,8 +24,9 @@ from .jitkey import kjit
 from .kernel import DONE, WAIT
 
 # ints: vertices, edges, iterations, motion checks, poses tested, exact distance solves,
-# retrying (an iteration waits for FCL), uniform draws
-N, E, ITER, CHECKS, POSES, SOLVES, RETRY, DRAWS = range(8)
+# retrying (an iteration waits for FCL), uniform draws, connection attempts (neighbours of
+# the milestones added; checks count the retries of an iteration too)
+N, E, ITER, CHECKS, POSES, SOLVES, RETRY, DRAWS, ATTEMPTS = range(9)
 # params: turning radius, path step, k_PRM (OMPL's kPRMConstant_)
 RADIUS, STEP, K_PRM = range(3)
 # Draws per iteration before it gives up (OMPL's magic::MAX_VALID_SAMPLE_ATTEMPTS).
@@ -74,7 +75,7 @@ def new_roadmap(capacity: int, edges: int, grid: np.ndarray, seed: int) -> Roadm
                    half_to=links(2 * edges), half_next=links(2 * edges),
                    weight=np.zeros(edges), cell_next=links(capacity),
                    cell_head=np.full(lists_of(grid), -1, np.int64), grid=grid,
-                   ints=np.zeros(8, np.int64), rng=np.array([seed % 2**64], dtype=np.uint64),
+                   ints=np.zeros(9, np.int64), rng=np.array([seed % 2**64], dtype=np.uint64),
                    nbh=np.zeros(capacity, np.int64), nbh_d=np.zeros(capacity),
                    valid=np.zeros(capacity, np.bool_), cand=np.zeros(capacity, np.int64),
                    cand_lb=np.zeros(capacity), new=np.zeros(3), work=workspace())
@@ -147,6 +148,7 @@ def connect(g, p, obs, table, x, y, yaw):
     g.adj_head[n] = -1
     insert(g.grid, g.cell_head, g.cell_next, g.poses, n)
     g.ints[N] = n + 1
+    g.ints[ATTEMPTS] += m
     for i in range(m):
         if g.valid[i]:
             _add_edge(g, g.nbh[i], n, g.nbh_d[i])

@@ -83,11 +83,12 @@ class PRMstarCore:
         return int(self.roadmap.ints[P.E])
 
     def counters(self) -> dict:
-        """Work done: motion checks, poses tested, exact distance solves, uniform draws, FCL
-        poses, waits, searches and their seconds."""
+        """Work done: motion checks, poses tested, exact distance solves, uniform draws,
+        connection attempts, FCL poses, waits, searches and their seconds."""
         ints = self.roadmap.ints
         return {"motion_checks": int(ints[P.CHECKS]), "poses_tested": int(ints[P.POSES]),
                 "distance_solves": int(ints[P.SOLVES]), "draws": int(ints[P.DRAWS]),
+                "connection_attempts": int(ints[P.ATTEMPTS]),
                 "fcl_poses": self.fcl_calls, "fcl_waits": self.waits,
                 "searches": self.searches, "search_seconds": self.search_seconds}
 
