@@ -1,6 +1,9 @@
-"""A compiled planner core: RRT* whose whole loop (sampling, exact nearest and near
-neighbours, steering, motion checks, rewiring) runs in numba, offered as OMPL planners.
+"""Compiled planner cores: RRT* and PRM* whose whole loops (sampling, exact neighbours,
+steering, motion checks, rewiring or the roadmap and its search) run in numba, offered as
+OMPL planners.
 
-:mod:`.core` drives the compiled kernel on numpy arrays; :mod:`.planner` wraps it as
-``ompl.base.Planner`` subclasses for ``SimpleSetup`` and :func:`rs_ompl.planning.plan`.
+:mod:`.core` drives the compiled RRT* kernel on numpy arrays; :mod:`.planner` wraps it as
+``ompl.base.Planner`` subclasses for ``SimpleSetup`` and :func:`rs_ompl.planning.plan`;
+:mod:`.prm`, :mod:`.prm_search`, :mod:`.prm_core` and :mod:`.prm_planner` do the same for
+PRM*.
 """
