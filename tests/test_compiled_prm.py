@@ -135,6 +135,12 @@ def test_roadmap_connects_k_nearest_and_the_search_is_shortest():
         mine = ends[ends[:, 1] == i]
         assert set(mine[:, 0].tolist()) <= allowed
         assert np.array_equal(weights[ends[:, 1] == i], d[mine[:, 0]])
+    from rs_ompl.rs.sampling import curve_samples
+    from rs_ompl.world.collision import World
+
+    world = World(scene, padding=0.05)
+    for a, b in ends[rng.integers(0, len(ends), 40)]:  # edges are valid motions
+        assert not world.any_invalid(curve_samples(poses[a], poses[b], r, 0.0436))
     assert core.solved
     dist = _dijkstra(n, ends, weights, core.starts)
     assert core.best_cost == pytest.approx(dist[core.goals].min(), rel=1e-12)
@@ -271,3 +277,23 @@ def test_planner_in_simple_setup():
     assert weight.value() == weights[0]
     ss.solve(0.3)
     assert planner.iterations > iterations and planner.core is core
+
+
+def test_milestones_are_the_valid_draws_of_the_generator_despite_waits():
+    """An iteration that waits for FCL runs again from the same random state: the milestones
+    after the start and goal are exactly the valid poses among the generator's draws, in
+    order (none skipped or repeated by a wait)."""
+    from rs_ompl.compiled.index import next_uniform
+    from rs_ompl.world.collision import World
+
+    scene, core = _core("perpendicular-bay", seed=1)
+    core.run(lambda: False, max_iterations=1500)
+    assert core.waits > 0
+    state = np.array([1], dtype=np.uint64)
+    (xmin, xmax, ymin, ymax), draws = scene.bounds, core.counters()["draws"]
+    u = np.array([next_uniform(state) for _ in range(3 * draws)]).reshape(-1, 3)
+    stream = np.column_stack([xmin + (xmax - xmin) * u[:, 0], ymin + (ymax - ymin) * u[:, 1],
+                              -math.pi + 2 * math.pi * u[:, 2]])
+    stream[:, 2] = np.where(stream[:, 2] <= -math.pi, math.pi, stream[:, 2])
+    valid = World(scene, padding=0.05).poses_valid(stream)
+    assert np.allclose(core.edges()[0][2:], stream[valid], rtol=0, atol=1e-12)
