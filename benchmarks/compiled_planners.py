@@ -1,7 +1,9 @@
-"""The compiled RRT* beside OMPL's RRT* on our space and a C++ anchor, side by side.
+"""The compiled RRT* beside OMPL's RRT* on our space and a C++ anchor, side by side; with
+``--configs rs-prmstar prmstar``, the compiled PRM* beside OMPL's PRM* on our space.
 
     nice -n 10 python benchmarks/compiled_planners.py [--seeds 1 2 3 4 5] [--time 2]
         [--scenes NAME ...] [--tpcap DIR] [--iterations N] [--rs-source FILE]
+        [--configs rs-rrtstar rrtstar cpp rs-prmstar prmstar]
         [--out benchmarks/results/compiled_planners.json]
 
 Per scene (the bundled ones, and TPCAP cases 1-12 from ``--tpcap``) and seed, one process per
@@ -9,6 +11,10 @@ run, configurations interleaved so that they share the machine's load:
 
 * ``rs-rrtstar``: :func:`rs_ompl.planning.plan` with the compiled planner;
 * ``rrtstar``: the same call with OMPL's RRT* on our space (``space="geometric"``);
+* ``rs-prmstar`` and ``prmstar``: the compiled PRM* and OMPL's PRM* on our space, both with
+  ``cost=None`` (the path length: ``rs-prmstar`` minimises nothing else); their iterations
+  are roadmap iterations (OMPL's count its expansion steps too), their vertices the
+  roadmap's milestones;
 * ``cpp``: ``benchmarks/cpp/rrtstar_anchor.cpp``, OMPL's RRT* with OMPL's
   ``ReedsSheppStateSpace`` and a separating-axis footprint test in C++, built here when
   ``g++`` and OMPL's headers (``libompl-dev``) are present, skipped with a message otherwise.
@@ -40,7 +46,12 @@ import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-CONFIGS = ("rs-rrtstar", "rrtstar", "cpp")
+CONFIGS = ("rs-rrtstar", "rrtstar", "cpp", "rs-prmstar", "prmstar")
+DEFAULT_CONFIGS = ("rs-rrtstar", "rrtstar", "cpp")
+# planned with cost=None (the path length)
+LENGTH_CONFIGS = ("rs-prmstar", "prmstar")
+# each compiled planner and the configurations its speed is compared with
+PAIRS = {"rs-rrtstar": ("rrtstar", "cpp"), "rs-prmstar": ("prmstar",)}
 OMPL_HEADERS = Path("/usr/include/ompl-1.5")
 EQUAL_ITERATIONS_TIME = 600.0
 
@@ -73,6 +84,9 @@ def _warm(scene) -> None:
     core.set_goals([scene.goal])
     core.run(lambda: False, max_iterations=20)
     world.any_invalid(curve_samples(scene.start, scene.goal, r, 0.1))
+    from rs_ompl.compiled.prm_core import warm_up
+
+    warm_up()
 
 
 def _run_plan(scene_file: str, planner: str, seed: int, time_limit: float,
@@ -84,8 +98,9 @@ def _run_plan(scene_file: str, planner: str, seed: int, time_limit: float,
     _warm(scene)
     limit = EQUAL_ITERATIONS_TIME if iterations else time_limit
     t0 = time.perf_counter()
+    extra = {"cost": None} if planner in LENGTH_CONFIGS else {}
     result = plan(scene, planner, limit, "geometric", seed=seed, simplify=False,
-                  tight_end=False, max_iterations=iterations)
+                  tight_end=False, max_iterations=iterations, **extra)
     wall = time.perf_counter() - t0
     stats = result.stats
     return {"iterations": stats.get("iterations"), "vertices": stats.get("vertices"),
@@ -197,11 +212,14 @@ def summary(rows: list[dict]) -> list[dict]:
                 **{f"median_{k}": _median([r.get(k) for r in mine])
                    for k in ("iterations_per_s", "vertices_per_s", "first_solution_time",
                              "length", "iterations", "vertices")}}
-        base = entry.get("rs-rrtstar", {}).get("median_iterations_per_s")
-        for other in ("rrtstar", "cpp"):
-            theirs = entry.get(other, {}).get("median_iterations_per_s")
-            if base and theirs:
-                entry[f"iterations_ratio_vs_{other}"] = base / theirs
+        for mine, others in PAIRS.items():
+            for key in ("iterations", "vertices"):
+                base = entry.get(mine, {}).get(f"median_{key}_per_s")
+                for other in others:
+                    theirs = entry.get(other, {}).get(f"median_{key}_per_s")
+                    if base and theirs:
+                        tag = "" if mine == "rs-rrtstar" else f"{mine}_"
+                        entry[f"{tag}{key}_ratio_vs_{other}"] = base / theirs
         out.append(entry)
     return out
 
@@ -214,7 +232,7 @@ def main() -> None:
     ap.add_argument("--tpcap", default=None, help="folder of TPCAP Case*.csv files")
     ap.add_argument("--iterations", type=int, default=None,
                     help="equal iterations: stop every run after this many")
-    ap.add_argument("--configs", nargs="+", default=list(CONFIGS), choices=CONFIGS)
+    ap.add_argument("--configs", nargs="+", default=list(DEFAULT_CONFIGS), choices=CONFIGS)
     ap.add_argument("--rs-source", default=None,
                     help="OMPL's ReedsSheppStateSpace.cpp for the anchor (built -DNDEBUG)")
     ap.add_argument("--anchor", default=None, help="a built anchor binary (skips the build)")
