@@ -141,7 +141,14 @@ def test_roadmap_connects_k_nearest_and_the_search_is_shortest():
     world = World(scene, padding=0.05)
     for a, b in ends[rng.integers(0, len(ends), 40)]:  # edges are valid motions
         assert not world.any_invalid(curve_samples(poses[a], poses[b], r, 0.0436))
-    assert core.solved
+    assert core.solved and core.connected()
+    from rs_ompl.compiled.prm import find
+
+    reach = [np.isfinite(_dijkstra(n, ends, weights, [v])) for v in (0, 1, n // 2, n - 1)]
+    for v, seen in zip((0, 1, n // 2, n - 1), reach, strict=True):  # components: union-find
+        assert [find(core.roadmap.comp, u) for u in np.flatnonzero(seen)] == \
+            [int(np.flatnonzero(seen)[0])] * int(seen.sum()), v
+    assert core.counters()["searches"] > 10  # searched between chunks, not only at the end
     dist = _dijkstra(n, ends, weights, core.starts)
     assert core.best_cost == pytest.approx(dist[core.goals].min(), rel=1e-12)
     chain = core.path()

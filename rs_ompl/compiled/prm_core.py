@@ -223,9 +223,6 @@ def warm_up() -> None:
     (a tiny problem: one box, 30 iterations, a motion FCL has to answer, one search)."""
     if _WARM:
         return
-    from .core import warm_up as warm_rrtstar
-
-    warm_rrtstar()
     core = PRMstarCore(_warm_obstacles(), (0.0, 10.0, 0.0, 10.0), 1.0, 0.1, 1,
                        lambda pose: False)
     core.add_start((2.0, 2.0, 0.0))
