@@ -7,3 +7,23 @@ OMPL planners.
 :mod:`.prm`, :mod:`.prm_search`, :mod:`.prm_core` and :mod:`.prm_planner` do the same for
 PRM*.
 """
+
+
+def compiled_planner(planner: str, si, world, step: float):
+    """The compiled planner ``planner`` (``"rs-rrtstar"`` or ``"rs-prmstar"``, the keys of
+    :data:`rs_ompl.ompl_plugin.planners.COMPILED_PLANNERS`) on space information ``si``,
+    checking motions on ``world`` every ``step`` metres; its kernels are compiled or loaded
+    first (before any clock, as :mod:`rs_ompl.warmup` does for the other kernels)."""
+    if planner == "rs-prmstar":
+        from .prm_core import warm_up as warm_prmstar
+        from .prm_planner import ReedsSheppPRMstar
+
+        warm_prmstar()
+        return ReedsSheppPRMstar(si, world, step)
+    if planner != "rs-rrtstar":
+        raise ValueError(f"planner must be 'rs-rrtstar' or 'rs-prmstar', got {planner!r}")
+    from .core import warm_up
+    from .planner import ReedsSheppRRTstar
+
+    warm_up()
+    return ReedsSheppRRTstar(si, world, step)

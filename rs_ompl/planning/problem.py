@@ -362,7 +362,9 @@ def attach_planner(problem: Problem, scene: Scene, planner: str, params: dict | 
     chosen = {**planner_params(scene), **PLANNER_FIXES.get(planner, {}), **(params or {})}
     refuse_crashing_params(planner, chosen)
     if planner in COMPILED_PLANNERS:
-        algo = compiled_planner(planner, problem)
+        from ..compiled import compiled_planner
+
+        algo = compiled_planner(planner, problem.si, problem.world, problem.step)
         check_params(planner, params or {}, algo)
         algo.set_params(chosen)
     else:
@@ -376,23 +378,6 @@ def attach_planner(problem: Problem, scene: Scene, planner: str, params: dict | 
     problem.ss.setup()
     problem.algo = algo
 
-
-
-def compiled_planner(planner: str, problem: Problem):
-    """The compiled planner ``planner`` (a key of :data:`COMPILED_PLANNERS`) on ``problem``,
-    its kernels compiled or loaded first (before the clock, as :mod:`rs_ompl.warmup` for the
-    other kernels)."""
-    if planner == "rs-prmstar":
-        from ..compiled.prm_core import warm_up as warm_prmstar
-        from ..compiled.prm_planner import ReedsSheppPRMstar
-
-        warm_prmstar()
-        return ReedsSheppPRMstar(problem.si, problem.world, problem.step)
-    from ..compiled.core import warm_up
-    from ..compiled.planner import ReedsSheppRRTstar
-
-    warm_up()
-    return ReedsSheppRRTstar(problem.si, problem.world, problem.step)
 
 
 def add_ends(ss, si, space, starts: list, goals: list) -> None:
