@@ -262,8 +262,8 @@ def _simple_setup(name="parallel-parking", step=0.0436):
 
 def test_planner_in_simple_setup():
     """An ob.Planner subclass: SimpleSetup solves with it (a time limit ends the run), its
-    progress properties and planner data are OMPL's PRM's (every edge both ways, weighted
-    by its length); a second solve grows the same roadmap."""
+    progress properties and planner data are OMPL's PRM's (every edge both ways); a second
+    solve grows the same roadmap."""
     ss, planner, ob = _simple_setup()
     ss.solve(1.0)
     assert ss.haveExactSolutionPath()
@@ -278,10 +278,9 @@ def test_planner_in_simple_setup():
     assert data.numVertices() == core.vertices
     assert data.numEdges() == 2 * core.edge_count
     assert data.numStartVertices() == 1 and data.numGoalVertices() == 1
-    _, ends, weights = core.edges()
-    weight = ob.Cost()
-    assert data.getEdgeWeight(int(ends[0, 1]), int(ends[0, 0]), weight)
-    assert weight.value() == weights[0]
+    _, ends, _ = core.edges()
+    assert data.edgeExists(int(ends[0, 1]), int(ends[0, 0]))
+    assert data.edgeExists(int(ends[-1, 0]), int(ends[-1, 1]))
     ss.solve(0.3)
     assert planner.iterations > iterations and planner.core is core
 

@@ -157,10 +157,11 @@ class ReedsSheppPRMstar(ob.Planner):
 
     def getPlannerData(self, data) -> None:  # noqa: N802 - OMPL's name
         """The roadmap: start and goal milestones as start and goal vertices, every edge in
-        both directions (undirected, as OMPL's PRM) with its length as weight."""
+        both directions (undirected), without weights, as OMPL's PRM (``computeEdgeWeights``
+        prices them; a weight per edge doubled the time of this call)."""
         if self._core is None:
             return
-        poses, ends, weights = self._core.edges()
+        poses, ends, _ = self._core.edges()
         starts, goals = set(self._core.starts), set(self._core.goals)
         states = []
         for i, pose in enumerate(poses):
@@ -174,8 +175,7 @@ class ReedsSheppPRMstar(ob.Planner):
                 data.addGoalVertex(vertex)
             else:
                 data.addVertex(vertex)
-        edge = ob.PlannerDataEdge()
-        for (a, b), w in zip(ends.tolist(), weights.tolist(), strict=True):
-            data.addEdge(a, b, edge, ob.Cost(w))
-            data.addEdge(b, a, edge, ob.Cost(w))
+        for a, b in ends.tolist():
+            data.addEdge(a, b)
+            data.addEdge(b, a)
         self._data_states = states  # the vertices point into these states
