@@ -221,6 +221,18 @@ def test_a_weighted_cost_is_refused():
 
     with pytest.raises(ValueError, match="^cost: planner 'rs-prmstar' minimises path length"):
         plan("parallel-parking", "rs-prmstar", 1.0)
+    with pytest.raises(ValueError, match="space 'geometric' only"):
+        plan("parallel-parking", "rs-prmstar", 1.0, space="ompl", cost=None)
+    from argparse import Namespace
+
+    from rs_ompl.bench.cli import check_planner_costs
+
+    sweep = Namespace(planners=["rrtstar", "rs-prmstar"], reverse_penalty=None,
+                      cusp_penalty=None)
+    with pytest.raises(ValueError, match="^cost: planner 'rs-prmstar'"):
+        check_planner_costs(sweep)  # rs-ompl bench planners: before any worker starts
+    check_planner_costs(Namespace(**{**vars(sweep), "reverse_penalty": 1.0,
+                                     "cusp_penalty": 0.0}))
     assert plan("parallel-parking", "rs-prmstar", 60.0, cost=Cost(), max_iterations=50,
                 seed=1, tight_end=False).stats["iterations"] == 50
     ss, planner, ob = _simple_setup()
