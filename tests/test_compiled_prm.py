@@ -315,3 +315,16 @@ def test_milestones_are_the_valid_draws_of_the_generator_despite_waits():
     stream[:, 2] = np.where(stream[:, 2] <= -math.pi, math.pi, stream[:, 2])
     valid = World(scene, padding=0.05).poses_valid(stream)
     assert np.allclose(core.edges()[0][2:], stream[valid], rtol=0, atol=1e-12)
+
+
+def test_bad_settings_are_refused():
+    from rs_ompl.compiled.prm_core import PRMstarCore
+
+    _, core = _core()
+    for name, kwargs in (("turning_radius", {"turning_radius": 0.0}),
+                         ("step", {"step": math.nan}), ("dimension", {"dimension": 0})):
+        settings = {"turning_radius": 3.0, "step": 0.05, **kwargs}
+        with pytest.raises(ValueError, match=f"^{name} must be"):
+            PRMstarCore(core.obstacles, core.bounds, **settings)
+    with pytest.raises(ValueError, match="^start: add a start state"):
+        PRMstarCore(core.obstacles, core.bounds, 3.0, 0.05).run(lambda: False, 10)

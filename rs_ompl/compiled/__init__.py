@@ -9,7 +9,7 @@ PRM*.
 """
 
 
-def compiled_planner(planner: str, si, world, step: float):
+def compiled_planner(planner: str, si, world, step: float) -> object:
     """The compiled planner ``planner`` (``"rs-rrtstar"`` or ``"rs-prmstar"``, the keys of
     :data:`rs_ompl.ompl_plugin.planners.COMPILED_PLANNERS`) on space information ``si``,
     checking motions on ``world`` every ``step`` metres; its kernels are compiled or loaded

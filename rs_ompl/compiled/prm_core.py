@@ -40,6 +40,11 @@ class PRMstarCore:
     def __init__(self, obstacles: Obstacles, bounds, turning_radius: float, step: float,
                  seed: int = 1, collides: Callable[[np.ndarray], bool] | None = None,
                  dimension: int = 3, cost_threshold: float = 0.0):
+        for name, value in (("turning_radius", turning_radius), ("step", step)):
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a positive number of metres, got {value!r}")
+        if isinstance(dimension, bool) or not isinstance(dimension, int) or dimension < 1:
+            raise ValueError(f"dimension must be a positive integer, got {dimension!r}")
         self.obstacles = obstacles
         self.bounds = np.asarray(bounds, dtype=float)
         xmin, xmax, ymin, ymax = self.bounds

@@ -72,8 +72,9 @@ def shortest(g, sources, goals, radius, dist, prev, h, closed, heap_k, heap_v):
     return -1, nearest_v
 
 
-def search_scratch(vertices: int, edges: int, sources: int):
-    """Scratch arrays for :func:`shortest` on a roadmap of this size."""
+def search_scratch(vertices: int, edges: int, sources: int) -> tuple[np.ndarray, ...]:
+    """Scratch arrays for :func:`shortest` on a roadmap of ``vertices`` and ``edges`` searched
+    from ``sources`` starts: ``(dist, prev, h, closed, heap_k, heap_v)``."""
     heap = 2 * edges + sources + 1
     return (np.empty(vertices), np.empty(vertices, np.int64), np.empty(vertices),
             np.empty(vertices, np.bool_), np.empty(heap), np.empty(heap, np.int64))
