@@ -75,8 +75,12 @@ def test_k_nearest_ties_go_to_the_lower_index():
 
 
 def _core(name="perpendicular-bay", seed=1):
+    """A core on a bundled scene with its start and goal, its kernels compiled first (a
+    first compilation inside a search would count as search time)."""
     from rs_ompl.compiled.footprint import obstacles
-    from rs_ompl.compiled.prm_core import PRMstarCore
+    from rs_ompl.compiled.prm_core import PRMstarCore, warm_up
+
+    warm_up()
     from rs_ompl.world.bundled import resolve_scene
     from rs_ompl.world.collision import World
     from rs_ompl.world.scene import load_any
