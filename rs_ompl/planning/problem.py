@@ -23,6 +23,7 @@ from ..ompl_plugin.objective import WeightedLengthObjective
 from ..ompl_plugin.ompl_curve import OmplCurveMotionValidator
 from ..ompl_plugin.planners import (
     COMPILED_PLANNERS,
+    LENGTH_ONLY_PLANNERS,
     MAX_SEED,
     MAX_TIME_LIMIT,
     PARKING_CUSP,
@@ -310,10 +311,15 @@ def objective(problem: Problem):
     return WeightedLengthObjective(problem.si, edge_cost, (problem.cost, backwards))
 
 
-def check_cost(cost, optimize) -> None:
-    """``cost`` must be a :class:`rs_ompl.Cost` (or None: the length), ``optimize`` a bool."""
+def check_cost(cost, optimize, planner: str | None = None) -> None:
+    """``cost`` must be a :class:`rs_ompl.Cost` (or None: the length), ``optimize`` a bool;
+    a planner of :data:`LENGTH_ONLY_PLANNERS` takes only the length (``None`` or
+    ``Cost()``)."""
     if cost is not None and not isinstance(cost, Cost):
         raise TypeError(f"cost must be a rs_ompl.Cost or None, got {cost!r}")
+    if planner in LENGTH_ONLY_PLANNERS and cost is not None and not cost.is_length:
+        raise ValueError(f"cost: planner {planner!r} minimises path length only, got {cost}; "
+                         "pass cost=None (command line: --reverse-penalty 1 --cusp-penalty 0)")
     if not isinstance(optimize, bool):
         raise TypeError(f"optimize must be True or False, got {optimize!r}")
 
@@ -356,11 +362,9 @@ def attach_planner(problem: Problem, scene: Scene, planner: str, params: dict | 
     chosen = {**planner_params(scene), **PLANNER_FIXES.get(planner, {}), **(params or {})}
     refuse_crashing_params(planner, chosen)
     if planner in COMPILED_PLANNERS:
-        from ..compiled.core import warm_up
-        from ..compiled.planner import ReedsSheppRRTstar
+        from ..compiled import compiled_planner
 
-        warm_up()  # before the clock, as rs_ompl.warmup for the other kernels
-        algo = ReedsSheppRRTstar(problem.si, problem.world, problem.step)
+        algo = compiled_planner(planner, problem.si, problem.world, problem.step)
         check_params(planner, params or {}, algo)
         algo.set_params(chosen)
     else:
