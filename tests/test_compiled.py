@@ -288,3 +288,13 @@ def test_compiled_planners_plan_on_our_space_only():
                        ["geometric", "ompl"], 1, 1.0)
     assert sorted((s.planner, s.space) for s in specs) == [
         ("rrtstar", "geometric"), ("rrtstar", "ompl"), ("rs-rrtstar", "geometric")]
+
+
+def test_planner_builds_its_tables_in_setup_outside_the_solve_time():
+    """OMPL's planners prepare in setup(): the compiled tree and obstacle tables exist after
+    SimpleSetup.setup(), and solve() keeps them (its time limit is spent planning)."""
+    ss, planner, _ = _simple_setup()
+    built = planner.core
+    assert built is not None and built.vertices == 0
+    ss.solve(0.2)
+    assert planner.core is built and planner.core.vertices > 0

@@ -125,6 +125,14 @@ class ReedsSheppRRTstar(ob.Planner):
                            self._space.turning_radius, self._step, settings, seed,
                            self._world.collides, si.getSpaceMeasure(), si.getStateDimension())
 
+    def setup(self) -> None:
+        """OMPL's ``Planner::setup``: the compiled tree and the obstacle tables are built here
+        (about 0.1 s on a TPCAP case), outside the time ``solve`` is given, as OMPL's
+        planners prepare in ``setup``; a ``solve`` without it builds them itself."""
+        ob.Planner.setup(self)
+        if self._core is None:
+            self._core = self._build()
+
     def clear(self) -> None:
         ob.Planner.clear(self)
         self._core = None

@@ -80,6 +80,13 @@ class ReedsSheppPRMstar(ob.Planner):
             self.seed = int(params["seed"])
         self.clear()
 
+    def setup(self) -> None:
+        """OMPL's ``Planner::setup``: the roadmap and obstacle tables are built here, outside
+        the time ``solve`` is given (as :meth:`ReedsSheppRRTstar.setup`)."""
+        ob.Planner.setup(self)
+        if self._core is None:
+            self._core = self._build()
+
     def clear(self) -> None:
         ob.Planner.clear(self)
         self._core = None
