@@ -104,7 +104,8 @@ def _exercise() -> None:
     nodes = np.array([a, b, a])
     distances(nodes, nodes[1], 1.0)  # the optimizer's heuristic: a broadcast (read-only) row
     shortest_path(a, b, 1.0, cost=Cost(1.0, 3.0), start_gear=1)  # the optimizer's edges
-    from .planning.optimize import cheapest_chain, tree_nodes
+    from .planning.lazy_search import cheapest_chain
+    from .planning.optimize import tree_nodes
 
     tree_nodes(nodes, a, b, 1.0, np.inf)  # the wide round's choice: distances from a tuple
     cost = np.full((2, 2, 2), np.inf)

@@ -9,13 +9,13 @@ import time
 import numpy as np
 import pytest
 
+from rs_ompl.planning.lazy_search import cheapest_chain
 from rs_ompl.planning.optimize import (
     OPTIMIZE_SHARE,
     EdgeCheck,
     OptimizeSettings,
     Steering,
     chain_cost,
-    cheapest_chain,
     optimize,
     tree_nodes,
 )
@@ -86,6 +86,45 @@ def test_cheapest_chain_matches_an_independent_search(seed):
             assert h == (g if last[g, i, j] < 0 else last[g, i, j])
         assert chain[0][0] == 0 and chain[-1][0] == n - 1
         assert walked == pytest.approx(total)
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_lazy_search_finds_the_cheapest_free_chain_checking_as_it_settles(seed):
+    """Edges collide at random; the search asks for each edge it needs (CHECK), is told its
+    verdict in the tables, and ends on the cheapest chain of the graph without the colliding
+    edges (the independent reference on that graph); it never asks for an edge twice."""
+    from rs_ompl.planning.lazy_search import CHECK, DONE, SearchState, chain_of, search
+
+    rng = np.random.default_rng(100 + seed)
+    n = int(rng.integers(3, 12))
+    cost = np.stack([rng.uniform(0.1, 5.0, (n, n))] * 2) + rng.uniform(0, 3, (2, n, n))
+    last = rng.choice([-1, 0, 1], (2, n, n), p=[0.1, 0.45, 0.45])
+    for k in range(n):
+        cost[:, k, k] = np.inf
+    collides = rng.uniform(size=cost.shape) < 0.5
+    true_cost = np.where(collides, np.inf, cost)
+    h = np.zeros(n)
+    state, checked, asked = SearchState.start(n, 0, h), np.zeros(cost.shape, bool), set()
+    tables = cost.copy()
+    while True:
+        status, at = search(tables, last, checked, h, n - 1, state.dist, state.done,
+                            state.prev, state.keys, state.vals, state.ints)
+        if status != CHECK:
+            break
+        j, gj = divmod(int(at), 2)
+        i, g = (int(v) for v in state.prev[j, gj])
+        assert (g, i, j) not in asked
+        asked.add((g, i, j))
+        checked[g, i, j] = True
+        tables[g, i, j] = true_cost[g, i, j]
+    want = _reference_chain(true_cost, last, 0, n - 1)
+    if not math.isfinite(want):
+        assert status != DONE
+        return
+    assert status == DONE
+    chain = chain_of(state.prev, 0, n - 1, at)
+    walked = sum(true_cost[g, i, j] for (i, g), (j, _) in itertools.pairwise(chain))
+    assert walked == pytest.approx(want) and state.dist[n - 1, at] == pytest.approx(want)
 
 
 def _wavy_chain(rng, r=1.0, count=8):

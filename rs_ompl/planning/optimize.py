@@ -9,8 +9,9 @@ its weighted cost (forward metres + ``reverse`` x backward metres + ``cusp`` x g
 A node is reached *with a gear* (that of the last segment that arrived) and the curve out of
 it is the least-cost one for that arrival gear, so a cusp at a junction (arriving backward,
 leaving forward) costs the cusp weight as a cusp inside a curve does. Collisions are checked
-lazily: the cheapest chain is found on all edges, its unchecked edges are checked, colliding
-ones dropped, until the cheapest chain is free (LazySP). The input's own edges are in the
+lazily: an edge when the search is about to settle the state it leads to (lazy weighted A*,
+:mod:`rs_ompl.planning.lazy_search`), colliding ones dropped, so that one search per round
+finds the cheapest chain whose edges are all free. The input's own edges are in the
 graph as they are (known free), so the result never costs more than the input. Rounds repeat
 around the new path while it gains at least ``min_gain``, until the deadline; then one wide
 round adds more nodes (the planner's tree vertices: ways the found path does not pass near),
@@ -28,13 +29,13 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-from numba import njit
 
 from ..rs.cost import Cost
 from ..rs.metrics import nonempty
 from ..rs.path import Path
 from ..rs.solver import distances, shortest_path
 from ..rs.word_summary import weighted_summaries
+from .lazy_search import DONE, NONE, SearchState, chain_of, search
 
 GEARS = (1, -1)  # gear index 0: arrived forward, 1: arrived backward
 # Every node is also joined to the goal at any distance (Hybrid A*'s analytic expansion: the
@@ -112,15 +113,16 @@ class _Graph:
     """Dense edge tables over ``nodes`` (N, 3): ``cost[g]`` (N, N), the cost of edge i -> j
     after arriving at i in gear index g (junction cusp included; inf: no edge), ``last[g]``
     the gear index it arrives at j in (-1: an empty curve, the gear stays); ``paths[(i, j,
-    g)]`` the curves known free; ``checked`` the edges already checked; ``fallback`` the
-    input's curves standing in for a cheaper steering curve that may collide."""
+    g)]`` the curves known free; ``checked[g]`` (N, N) whether an edge's cost is final
+    (checked, or known free); ``fallback`` the input's curves standing in for a cheaper
+    steering curve that may collide."""
 
     nodes: np.ndarray
     cost: np.ndarray
     last: np.ndarray
     heuristic: np.ndarray
+    checked: np.ndarray
     paths: dict = field(default_factory=dict)
-    checked: set = field(default_factory=set)
     fallback: dict = field(default_factory=dict)
 
 
@@ -143,7 +145,7 @@ def _build_graph(nodes: np.ndarray, steering: Steering, reach: float, target: in
     # the shortest length to the target (the last node) bounds every weighted cost from below,
     # and is a metric: a consistent heuristic
     heuristic = distances(nodes, nodes[target], steering.radius) * (1.0 - 1e-9)
-    return _Graph(nodes, cost, last, heuristic)
+    return _Graph(nodes, cost, last, heuristic, np.zeros(cost.shape, np.bool_))
 
 
 def _set_edge(graph: _Graph, i: int, j: int, g: int, path: Path, cost: Cost) -> None:
@@ -152,7 +154,7 @@ def _set_edge(graph: _Graph, i: int, j: int, g: int, path: Path, cost: Cost) -> 
     gears = [s.gear for s in nonempty(path.segments)]
     graph.last[g, i, j] = _gear_index(gears[-1]) if gears else -1
     graph.paths[(i, j, g)] = path
-    graph.checked.add((i, j, g))
+    graph.checked[g, i, j] = True
 
 
 def _keep_edge(graph: _Graph, i: int, j: int, path: Path, cost: Cost) -> None:
@@ -165,94 +167,44 @@ def _keep_edge(graph: _Graph, i: int, j: int, path: Path, cost: Cost) -> None:
             _set_edge(graph, i, j, g, path, cost)
 
 
-@njit(cache=True)
-def _dijkstra(cost, last, source, target, h):
-    """Dense A* over (node, arrival gear) states with the consistent heuristic ``h`` (a lower
-    bound of the cost from each node to ``target``; zeros: Dijkstra): ``prev[node, g] =
-    (node, g)`` of the predecessor (-1 at the source, -2 unreached) and the cost to
-    ``target``, whose settled state is the one of its two with ``prev`` not -2."""
-    n = cost.shape[1]
-    dist = np.full((n, 2), np.inf)
-    done = np.zeros((n, 2), np.bool_)
-    prev = np.full((n, 2, 2), -2, np.int64)
-    for g in range(2):
-        dist[source, g] = 0.0
-        prev[source, g, 0] = prev[source, g, 1] = -1
-    while True:
-        key, bi, bg = np.inf, -1, -1
-        for i in range(n):
-            for g in range(2):
-                if not done[i, g] and dist[i, g] + h[i] < key:
-                    key, bi, bg = dist[i, g] + h[i], i, g
-        if bi < 0:
-            return prev, np.inf
-        best = dist[bi, bg]
-        done[bi, bg] = True
-        if bi == target:
-            prev[target, 1 - bg, 0] = prev[target, 1 - bg, 1] = -2
-            return prev, best
-        for j in range(n):
-            c = cost[bg, bi, j]
-            if c == np.inf:
-                continue
-            tg = last[bg, bi, j]
-            if tg < 0:
-                tg = bg
-            if not done[j, tg] and best + c < dist[j, tg]:
-                dist[j, tg] = best + c
-                prev[j, tg, 0] = bi
-                prev[j, tg, 1] = bg
-
-
-def cheapest_chain(cost: np.ndarray, last: np.ndarray, source: int, target: int,
-                   heuristic: np.ndarray | None = None):
-    """The cheapest chain from ``source`` (reached in no gear: either first gear is free) to
-    ``target`` on dense tables (see :class:`_Graph`): ``([(node, arrival gear index at that
-    node), ...], cost)``, the source's entry with the gear index its edge was priced for;
-    ``([], inf)`` when unreachable. ``heuristic``: a consistent lower bound of the cost from
-    each node to ``target`` (A*; default none, Dijkstra)."""
-    h = np.zeros(cost.shape[1]) if heuristic is None else np.asarray(heuristic, float)
-    prev, total = _dijkstra(cost, last, source, target, h)
-    if not math.isfinite(total):
-        return [], math.inf
-    node, g = target, (0 if prev[target, 0, 0] != -2 else 1)
-    chain = [(node, g)]
-    while node != source:
-        node, g = int(prev[node, g, 0]), int(prev[node, g, 1])
-        chain.append((node, g))
-    return chain[::-1], float(total)
-
-
 def _free_chain(graph: _Graph, source: int, target: int, steering: Steering,
                 check: EdgeCheck, deadline: float, memo: dict):
-    """The cheapest chain whose edges are all free (lazily checked), as curves; ``None`` at
-    the deadline or when none is left. ``memo``: ``(start, goal, gear) -> free curve or
+    """The cheapest chain whose edges are all free, as curves; ``None`` at the deadline or
+    when none is left. Edges are checked as the search settles the states they lead to
+    (:mod:`rs_ompl.planning.lazy_search`). ``memo``: ``(start, goal, gear) -> free curve or
     None`` of the edges checked in earlier rounds (the best path's poses stay nodes)."""
+    state = SearchState.start(len(graph.nodes), source, graph.heuristic)
     while time.perf_counter() < deadline:
-        chain, _ = cheapest_chain(graph.cost, graph.last, source, target, graph.heuristic)
-        if not chain:
+        status, at = search(graph.cost, graph.last, graph.checked, graph.heuristic, target,
+                            state.dist, state.done, state.prev, state.keys, state.vals,
+                            state.ints)
+        if status == NONE:
             return None
-        clean = True
-        for (i, g), (j, _) in itertools.pairwise(chain):
-            if (i, j, g) in graph.checked:
-                continue
-            graph.checked.add((i, j, g))
-            key = (*graph.nodes[i], *graph.nodes[j], g)
-            if key not in memo:
-                path = steering.path(graph.nodes[i], graph.nodes[j], GEARS[g])
-                memo[key] = path if check.free(path) else None
-            path = memo[key]
-            if path is not None:
-                _set_edge(graph, i, j, g, path, steering.cost)
-                continue
-            clean = False
-            if (i, j, g) in graph.fallback:
-                _set_edge(graph, i, j, g, graph.fallback.pop((i, j, g)), steering.cost)
-            else:
-                graph.cost[g, i, j] = np.inf
-        if clean:
+        if status == DONE:
+            chain = chain_of(state.prev, source, target, at)
             return [graph.paths[(i, j, g)] for (i, g), (j, _) in itertools.pairwise(chain)]
+        j, gj = divmod(int(at), 2)
+        i, g = (int(v) for v in state.prev[j, gj])
+        _check_edge(graph, i, j, g, steering, check, memo)
     return None
+
+
+def _check_edge(graph: _Graph, i: int, j: int, g: int, steering: Steering, check: EdgeCheck,
+                memo: dict) -> None:
+    """Check edge i -> j after arriving in gear index ``g``: free, it keeps its curve;
+    colliding, the input's stand-in curve if there is one, else no edge."""
+    graph.checked[g, i, j] = True
+    key = (*graph.nodes[i], *graph.nodes[j], g)
+    if key not in memo:
+        path = steering.path(graph.nodes[i], graph.nodes[j], GEARS[g])
+        memo[key] = path if check.free(path) else None
+    path = memo[key]
+    if path is not None:
+        _set_edge(graph, i, j, g, path, steering.cost)
+    elif (i, j, g) in graph.fallback:
+        _set_edge(graph, i, j, g, graph.fallback.pop((i, j, g)), steering.cost)
+    else:
+        graph.cost[g, i, j] = np.inf
 
 
 def _sample_nodes(paths: list[Path], settings: OptimizeSettings, valid, rng,
