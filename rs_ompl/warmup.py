@@ -104,6 +104,9 @@ def _exercise() -> None:
     nodes = np.array([a, b, a])
     distances(nodes, nodes[1], 1.0)  # the optimizer's heuristic: a broadcast (read-only) row
     shortest_path(a, b, 1.0, cost=Cost(1.0, 3.0), start_gear=1)  # the optimizer's edges
+    from .rs.sampling import weighted_samples_kernel
+
+    weighted_samples_kernel(*map(float, a), *map(float, b), 1.0, 1.0, 3.0, 1, 0.1)  # checks
     from .planning.lazy_search import cheapest_chain
     from .planning.optimize import tree_nodes
 

@@ -467,3 +467,26 @@ def test_every_node_is_joined_to_the_goal_at_any_distance():
     assert chain_cost(paths, cost) > 35.0
     assert out.cost_after == pytest.approx(30.0, abs=1e-9)
     assert out.paths[-1].goal == pytest.approx(way[-1], abs=1e-9)
+
+
+@pytest.mark.parametrize("start_gear", [-1, 0, 1])
+def test_weighted_samples_are_the_weighted_paths_samples(start_gear):
+    """The optimizer checks curves with one compiled call; its rows are those of the path
+    object's samples (random pairs, near-identical ones with rounding noise, far frames)."""
+    from rs_ompl.rs.sampling import weighted_samples_kernel
+    from rs_ompl.rs.solver import shortest_path
+
+    rng = np.random.default_rng(7 + start_gear)
+    cost = Cost(2.0, 3.0)
+    for k in range(200):
+        a = np.array([*rng.uniform(-6, 6, 2), rng.uniform(-np.pi, np.pi)])
+        b = np.array([*rng.uniform(-6, 6, 2), rng.uniform(-np.pi, np.pi)])
+        if k % 4 == 1:
+            b = a + rng.normal(0, 1e-7, 3)
+        if k % 4 == 2:
+            shift = rng.uniform(1e4, 1e6, 2)
+            a[:2] += shift
+            b[:2] += shift
+        got = weighted_samples_kernel(*a, *b, 1.5, cost.reverse, cost.cusp, start_gear, 0.05)
+        want = shortest_path(a, b, 1.5, cost=cost, start_gear=start_gear).sample(0.05)
+        assert got.shape == want.shape and np.array_equal(got, want), k

@@ -33,6 +33,7 @@ import numpy as np
 from ..rs.cost import Cost
 from ..rs.metrics import nonempty
 from ..rs.path import Path
+from ..rs.sampling import weighted_samples_kernel
 from ..rs.solver import distances, shortest_path
 from ..rs.word_summary import weighted_summaries
 from .lazy_search import DONE, NONE, SearchState, chain_of, search
@@ -95,6 +96,11 @@ class Steering:
         return shortest_path(tuple(map(float, a)), tuple(map(float, b)), self.radius,
                              cost=self.cost, start_gear=start_gear)
 
+    def samples(self, a, b, start_gear: int, step: float) -> np.ndarray:
+        """``path(a, b, start_gear).sample(step)``, row for row, in one compiled call."""
+        return weighted_samples_kernel(*map(float, a), *map(float, b), self.radius,
+                                       self.cost.reverse, self.cost.cusp, start_gear, step)
+
 
 @dataclass(frozen=True)
 class EdgeCheck:
@@ -106,6 +112,11 @@ class EdgeCheck:
 
     def free(self, path: Path) -> bool:
         return any(not any_invalid(path.sample(step)) for any_invalid, step in self.checks)
+
+    def free_curve(self, steering: Steering, a, b, start_gear: int) -> bool:
+        """:meth:`free` of ``steering.path(a, b, start_gear)``, without building the path."""
+        return any(not any_invalid(steering.samples(a, b, start_gear, step))
+                   for any_invalid, step in self.checks)
 
 
 @dataclass
@@ -195,9 +206,10 @@ def _check_edge(graph: _Graph, i: int, j: int, g: int, steering: Steering, check
     colliding, the input's stand-in curve if there is one, else no edge."""
     graph.checked[g, i, j] = True
     key = (*graph.nodes[i], *graph.nodes[j], g)
-    if key not in memo:
-        path = steering.path(graph.nodes[i], graph.nodes[j], GEARS[g])
-        memo[key] = path if check.free(path) else None
+    if key not in memo:  # the curve is built only when it is free
+        a, b = graph.nodes[i], graph.nodes[j]
+        memo[key] = steering.path(a, b, GEARS[g]) if check.free_curve(steering, a, b, GEARS[g]) \
+            else None
     path = memo[key]
     if path is not None:
         _set_edge(graph, i, j, g, path, steering.cost)

@@ -18,6 +18,7 @@ from .geometric import solve
 from .jit import KERNEL_SOURCES
 from .path import advance_jit, sample_segments
 from .validate import as_pose, as_radius, check_reach
+from .weighted import weighted_solve
 from .words import COUNT as _COUNT
 from .words import GEAR as _GEAR
 from .words import INDEX as _INDEX
@@ -112,6 +113,35 @@ def _build_curve_pose(sources: int):
 
 
 curve_pose_kernel = _build_curve_pose(KERNEL_SOURCES)
+
+
+def _build_weighted_samples(sources: int):
+    """The compiled sampler of the weighted steering function's curve, keyed like
+    :func:`_build_curve_word`."""
+
+    @njit(cache=True)
+    def weighted_samples_kernel(x0, y0, t0, x1, y1, t1, radius, reverse, cusp, start_gear,
+                                step):
+        """The samples of the least-cost path (:func:`rs_ompl.rs.weighted.weighted_solve`),
+        or a ``(0, 3)`` array outside the domain."""
+        c, count, steers, gears, lengths = weighted_solve(x0, y0, t0, x1, y1, t1, radius,
+                                                          reverse, cusp, start_gear, True)
+        if not c == c or sources < 0:  # NaN outside the domain (sources is never negative)
+            return np.empty((0, 3))
+        steer = np.empty(5, np.int64)
+        gear = np.empty(5, np.int64)
+        seg = np.empty(5)
+        for k in range(5):
+            steer[k], gear[k], seg[k] = steers[k], gears[k], lengths[k]
+        return sample_segments(x0, y0, wrap_angle(t0), steer, gear, seg, count, radius, step,
+                               x1, y1, wrap_angle(t1))
+
+    return weighted_samples_kernel
+
+
+weighted_samples_kernel = _build_weighted_samples(KERNEL_SOURCES)
+"""Compiled ``(x0, y0, yaw0, x1, y1, yaw1, radius, reverse, cusp, start_gear, step) -> (N, 3)``:
+``shortest_path(..., cost=Cost(reverse, cusp), start_gear=...).sample(step)`` row for row."""
 
 
 def curve_samples(start, goal, turning_radius: float, step: float) -> np.ndarray:
