@@ -88,15 +88,19 @@ def test_cheapest_chain_matches_an_independent_search(seed):
         assert walked == pytest.approx(total)
 
 
-@pytest.mark.parametrize("seed", range(30))
+@pytest.mark.parametrize("seed", range(12))
 def test_lazy_search_finds_the_cheapest_free_chain_checking_as_it_settles(seed):
     """Edges collide at random; the search asks for each edge it needs (CHECK), is told its
     verdict in the tables, and ends on the cheapest chain of the graph without the colliding
     edges (the independent reference on that graph); it never asks for an edge twice."""
+    for k in range(40):
+        _lazy_case(np.random.default_rng(1000 * seed + k))
+
+
+def _lazy_case(rng):
     from rs_ompl.planning.lazy_search import CHECK, DONE, SearchState, chain_of, search
 
-    rng = np.random.default_rng(100 + seed)
-    n = int(rng.integers(3, 12))
+    n = int(rng.integers(3, 16))
     cost = np.stack([rng.uniform(0.1, 5.0, (n, n))] * 2) + rng.uniform(0, 3, (2, n, n))
     last = rng.choice([-1, 0, 1], (2, n, n), p=[0.1, 0.45, 0.45])
     for k in range(n):
