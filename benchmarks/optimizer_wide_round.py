@@ -2,7 +2,7 @@
 
     python benchmarks/optimizer_wide_round.py [--scenes NAME ...] [--seeds 3] [--time 10]
         [--tree 0 120] [--choice least sample] [--share 0.2 0.4] [--goal-shots 1 0]
-        [--max-iterations N]
+        [--max-iterations N] [--pythonpath CHECKOUT --label NAME]
         [--out optimizer_wide_round.jsonl]
 
 Each run: ``plan(scene, "rrtstar", time, seed=s, max_iterations=N)`` with the default cost,
@@ -20,7 +20,9 @@ for every combination of
 One JSON line per run (cusps, length, weighted cost, planning and optimizer seconds and rounds,
 the cost before the optimizer). With ``--max-iterations`` and a generous ``--time`` the planner's
 path is the same in every configuration (a paired comparison of the optimizer alone); without,
-the runs are wall-clock bound: run them on a quiet machine.
+the runs are wall-clock bound: run them on a quiet machine. ``--pythonpath`` runs the workers
+on another checkout of rs_ompl (e.g. an older commit, for its optimizer's time and result side
+by side), ``--label`` names the records.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
+import os
 import subprocess
 import sys
 
@@ -75,6 +78,8 @@ def main() -> None:
     ap.add_argument("--share", type=float, nargs="+", default=[0.2])
     ap.add_argument("--goal-shots", type=int, nargs="+", default=[1], choices=[0, 1])
     ap.add_argument("--max-iterations", type=int, default=None)
+    ap.add_argument("--pythonpath", default=None, help="run the workers on this checkout")
+    ap.add_argument("--label", default="", help="a name for the records")
     ap.add_argument("--out", default="optimizer_wide_round.jsonl")
     args = ap.parse_args()
     with open(args.out, "a") as out:
@@ -83,9 +88,12 @@ def main() -> None:
                 args.goal_shots):
             spec = {"scene": scene, "seed": seed, "tree": tree, "choice": choice,
                     "share": share, "goal_shots": shots, "time": args.time,
-                    "max_iterations": args.max_iterations}
+                    "max_iterations": args.max_iterations, "label": args.label}
+            env = dict(os.environ)
+            if args.pythonpath:
+                env["PYTHONPATH"] = args.pythonpath
             proc = subprocess.run([sys.executable, "-c", WORKER, json.dumps(spec)],
-                                  capture_output=True, text=True, check=False)
+                                  capture_output=True, text=True, check=False, env=env)
             line = (proc.stdout.strip().splitlines() or ["{}"])[-1]
             out.write(line + "\n")
             out.flush()
