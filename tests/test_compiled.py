@@ -298,3 +298,34 @@ def test_planner_builds_its_tables_in_setup_outside_the_solve_time():
     assert built is not None and built.vertices == 0
     ss.solve(0.2)
     assert planner.core is built and planner.core.vertices > 0
+
+
+def test_the_optimizer_reads_the_compiled_trees_vertices_from_their_arrays(monkeypatch):
+    """planner_poses of a compiled planner: the same poses as its OMPL planner data, in the
+    same order, without building an OMPL state per vertex."""
+    import rs_ompl.planning.facade as facade
+    from rs_ompl.planning import plan
+    from rs_ompl.planning.problem import PARKING_COST, state_pose
+    from rs_ompl.planning.result import planner_data
+
+    seen = []
+    real = facade.planner_poses
+
+    def spy(problem, planner):
+        fast = real(problem, planner)
+        data = planner_data(problem)
+        slow = [state_pose(data.getVertex(k).getState()) for k in range(data.numVertices())]
+        seen.append((fast, np.array(slow, dtype=float).reshape(-1, 3)))
+        return fast
+
+    monkeypatch.setattr(facade, "planner_poses", spy)
+    for planner in ("rs-rrtstar", "rs-prmstar"):
+        result = plan(resolve_scene("parallel-parking"), planner, 60.0, seed=1,
+                      max_iterations=400, cost=None if planner == "rs-prmstar" else PARKING_COST)
+        assert result.solved
+    assert len(seen) == 2
+    for fast, slow in seen:
+        assert len(fast) > 10 and fast.shape == slow.shape
+        assert np.allclose(fast[:, :2], slow[:, :2], rtol=0, atol=1e-12)
+        turn = fast[:, 2] - slow[:, 2]  # the same heading (OMPL's yaw range is [-pi, pi))
+        assert np.allclose(np.cos(turn), 1.0, rtol=0, atol=1e-12)

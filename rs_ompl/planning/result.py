@@ -11,6 +11,7 @@ import numpy as np
 from ..jsonsafe import dumps
 from ..ompl_plugin.compat import ob, to_ompl_yaw
 from ..ompl_plugin.ompl_curve import ompl_edge
+from ..ompl_plugin.planners import COMPILED_PLANNERS
 from ..ompl_plugin.state_space import GeometricReedsSheppStateSpace
 from ..rs.metrics import nonempty, path_quality, segments_of
 from ..rs.path import Path, Segment
@@ -128,9 +129,14 @@ def planner_data(problem: Problem):
 
 def planner_poses(problem: Problem, planner: str) -> np.ndarray:
     """The planner's tree (or roadmap) vertices as poses ``(K, 3)`` in the planning frame
-    (none for the planners whose data is not read, :data:`PINS_STATES`)."""
+    (none for the planners whose data is not read, :data:`PINS_STATES`); the compiled
+    planners' straight from their arrays (their planner data builds an OMPL state per vertex:
+    ~0.1 s per 4,000 vertices, inside the optimizer's budget)."""
     if planner in PINS_STATES:
         return np.zeros((0, 3))
+    core = getattr(problem.algo, "core", None) if planner in COMPILED_PLANNERS else None
+    if core is not None:  # the compiled planners' vertices, without an OMPL state each
+        return np.asarray(core.edges()[0], dtype=float).reshape(-1, 3)
     data = planner_data(problem)
     poses = [state_pose(data.getVertex(k).getState()) for k in range(data.numVertices())]
     return np.array(poses, dtype=float).reshape(-1, 3)
