@@ -13,16 +13,14 @@ metres, on the curves of :class:`rs_ompl.ompl_plugin.state_space.GeometricReedsS
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from ..ompl_plugin.compat import ob, og, ou, set_pose
+from ..ompl_plugin.compat import ob, ou
 from ..ompl_plugin.objective import WeightedLengthObjective
-from ..ompl_plugin.state_space import GeometricReedsSheppStateSpace
 from ..rs.cost import Cost
 from ..world.collision import World
 from . import kernel as K
+from .base import CompiledPlanner
 from .core import RRTstarCore, RRTstarSettings
 from .footprint import obstacles
 
@@ -42,7 +40,7 @@ def _truthy(value) -> int:
     raise ValueError(f"expected 0 or 1, got {value!r}")
 
 
-class ReedsSheppRRTstar(ob.Planner):
+class ReedsSheppRRTstar(CompiledPlanner):
     """RRT* with its whole loop compiled (see :mod:`rs_ompl.compiled.kernel`).
 
     ``si``: space information of a :class:`GeometricReedsSheppStateSpace` with bounds;
@@ -52,42 +50,10 @@ class ReedsSheppRRTstar(ob.Planner):
     """
 
     def __init__(self, si, world: World, step: float, name: str = "RSRRTstar"):
-        super().__init__(si, name)
-        space = si.getStateSpace()
-        if not isinstance(space, GeometricReedsSheppStateSpace):
-            raise TypeError("si: the compiled planners plan on GeometricReedsSheppStateSpace, "
-                            f"got {type(space).__name__}")
-        if not (math.isfinite(step) and step > 0):
-            raise ValueError(f"step must be a positive number of metres, got {step!r}")
-        self._space = space
-        self._world = world
-        self._step = float(step)
+        super().__init__(si, world, step, name)
         self.range = 0.0
         self.goal_bias = 0.05
         self.rewire_factor = 1.1
-        self.seed = None
-        #: stop after this many iterations in all (``None``: only the termination condition)
-        self.iteration_limit: int | None = None
-        self._core: RRTstarCore | None = None
-        self._starts = 0
-        self._data_states: list = []
-        self.addPlannerProgressProperty("iterations INTEGER", ob.PlannerProgressProperty(
-            lambda: str(self.iterations)))
-        self.addPlannerProgressProperty("best cost REAL", ob.PlannerProgressProperty(
-            lambda: str(self.best_cost)))
-
-    @property
-    def iterations(self) -> int:
-        return 0 if self._core is None else self._core.iterations
-
-    @property
-    def best_cost(self) -> float:
-        return math.inf if self._core is None else self._core.best_cost
-
-    @property
-    def core(self) -> RRTstarCore | None:
-        """The compiled tree (``None`` before the first solve)."""
-        return self._core
 
     def hasParam(self, name: str) -> bool:  # noqa: N802 - ompl.base.ParamSet's name
         """Whether :meth:`set_params` knows ``name``."""
@@ -124,20 +90,6 @@ class ReedsSheppRRTstar(ob.Planner):
         return RRTstarCore(obstacles(*self._world.prefilter_arrays), bounds,
                            self._space.turning_radius, self._step, settings, seed,
                            self._world.collides, si.getSpaceMeasure(), si.getStateDimension())
-
-    def setup(self) -> None:
-        """OMPL's ``Planner::setup``: the compiled tree and the obstacle tables are built here
-        (about 0.1 s on a TPCAP case), outside the time ``solve`` is given, as OMPL's
-        planners prepare in ``setup``; a ``solve`` without it builds them itself."""
-        ob.Planner.setup(self)
-        if self._core is None:
-            self._core = self._build()
-
-    def clear(self) -> None:
-        ob.Planner.clear(self)
-        self._core = None
-        self._starts = 0
-        self._data_states = []
 
     def _read_problem(self, pdef) -> None:
         """New start states, the goal states and thresholds from the problem definition."""
@@ -186,19 +138,8 @@ class ReedsSheppRRTstar(ob.Planner):
         if self._core.vertices == 0:
             return ob.PlannerStatus(ob.PlannerStatus.INVALID_START)
         self._core.run(lambda: bool(ptc()), self.iteration_limit)
-        poses = self._core.path()
-        if len(poses) == 0:
-            return ob.PlannerStatus(ob.PlannerStatus.TIMEOUT)
-        path = og.PathGeometric(self.getSpaceInformation())
-        for pose in poses:
-            state = ob.State(self._space)
-            set_pose(state(), pose)
-            path.append(state())
-        exact = self._core.solved
-        gap = 0.0 if exact else float(self._core.tree.reals[K.APPROX_DIST])
-        pdef.addSolutionPath(path, not exact, gap, self.getName())
-        return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION if exact
-                                else ob.PlannerStatus.APPROXIMATE_SOLUTION)
+        return self._hand_over(pdef, self._core.path(), self._core.solved,
+                               float(self._core.tree.reals[K.APPROX_DIST]))
 
     def getPlannerData(self, data) -> None:  # noqa: N802 - OMPL's name
         """The tree: starts as start vertices, the best goal vertex as a goal vertex, every
@@ -207,18 +148,7 @@ class ReedsSheppRRTstar(ob.Planner):
             return
         poses, parent = self._core.edges()
         best = int(self._core.tree.ints[K.BEST]) if self._core.solved else -1
-        states = []
-        for i, pose in enumerate(poses):
-            state = ob.State(self._space)
-            set_pose(state(), pose)
-            states.append(state)
-            vertex = ob.PlannerDataVertex(state())
-            if parent[i] < 0:
-                data.addStartVertex(vertex)
-            elif i == best:
-                data.addGoalVertex(vertex)
-            else:
-                data.addVertex(vertex)
+        self._add_vertices(data, poses, set(np.flatnonzero(parent < 0).tolist()),
+                           {best} if best >= 0 else set())
         for i in np.flatnonzero(parent >= 0):
             data.addEdge(int(parent[i]), int(i))
-        self._data_states = states  # the vertices point into these states

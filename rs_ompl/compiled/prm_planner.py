@@ -15,16 +15,14 @@ iterations) and ``best cost REAL``. Path length only: any other objective, the w
 
 from __future__ import annotations
 
-import math
-
-from ..ompl_plugin.compat import ob, og, ou, set_pose
-from ..ompl_plugin.state_space import GeometricReedsSheppStateSpace
+from ..ompl_plugin.compat import ob, ou
 from ..world.collision import World
+from .base import CompiledPlanner
 from .footprint import obstacles
 from .prm_core import PRMstarCore
 
 
-class ReedsSheppPRMstar(ob.Planner):
+class ReedsSheppPRMstar(CompiledPlanner):
     """PRM* with its roadmap growth and search compiled (see :mod:`rs_ompl.compiled.prm`).
 
     ``si``: space information of a :class:`GeometricReedsSheppStateSpace` with bounds;
@@ -34,40 +32,8 @@ class ReedsSheppPRMstar(ob.Planner):
     """
 
     def __init__(self, si, world: World, step: float, name: str = "RSPRMstar"):
-        super().__init__(si, name)
-        space = si.getStateSpace()
-        if not isinstance(space, GeometricReedsSheppStateSpace):
-            raise TypeError("si: the compiled planners plan on GeometricReedsSheppStateSpace, "
-                            f"got {type(space).__name__}")
-        if not (math.isfinite(step) and step > 0):
-            raise ValueError(f"step must be a positive number of metres, got {step!r}")
-        self._space = space
-        self._world = world
-        self._step = float(step)
-        self.seed: int | None = None
-        #: stop after this many iterations in all (``None``: only the termination condition)
-        self.iteration_limit: int | None = None
-        self._core: PRMstarCore | None = None
-        self._starts = 0
+        super().__init__(si, world, step, name)
         self._goal_poses: set[tuple[float, float, float]] = set()
-        self._data_states: list = []
-        self.addPlannerProgressProperty("iterations INTEGER", ob.PlannerProgressProperty(
-            lambda: str(self.iterations)))
-        self.addPlannerProgressProperty("best cost REAL", ob.PlannerProgressProperty(
-            lambda: str(self.best_cost)))
-
-    @property
-    def iterations(self) -> int:
-        return 0 if self._core is None else self._core.iterations
-
-    @property
-    def best_cost(self) -> float:
-        return math.inf if self._core is None else self._core.best_cost
-
-    @property
-    def core(self) -> PRMstarCore | None:
-        """The compiled roadmap (``None`` before the first solve)."""
-        return self._core
 
     def hasParam(self, name: str) -> bool:  # noqa: N802 - ompl.base.ParamSet's name
         """Whether :meth:`set_params` knows ``name``."""
@@ -80,19 +46,9 @@ class ReedsSheppPRMstar(ob.Planner):
             self.seed = int(params["seed"])
         self.clear()
 
-    def setup(self) -> None:
-        """OMPL's ``Planner::setup``: the roadmap and obstacle tables are built here, outside
-        the time ``solve`` is given (as :meth:`ReedsSheppRRTstar.setup`)."""
-        ob.Planner.setup(self)
-        if self._core is None:
-            self._core = self._build()
-
     def clear(self) -> None:
-        ob.Planner.clear(self)
-        self._core = None
-        self._starts = 0
+        super().clear()
         self._goal_poses = set()
-        self._data_states = []
 
     def _build(self) -> PRMstarCore:
         si = self.getSpaceInformation()
@@ -148,19 +104,8 @@ class ReedsSheppPRMstar(ob.Planner):
         if not self._core.goals:
             return ob.PlannerStatus(ob.PlannerStatus.INVALID_GOAL)
         self._core.run(lambda: bool(ptc()), self.iteration_limit)
-        poses = self._core.path()
-        if len(poses) == 0:
-            return ob.PlannerStatus(ob.PlannerStatus.TIMEOUT)
-        path = og.PathGeometric(self.getSpaceInformation())
-        for pose in poses:
-            state = ob.State(self._space)
-            set_pose(state(), pose)
-            path.append(state())
-        exact = self._core.solved
-        pdef.addSolutionPath(path, not exact, 0.0 if exact else self._core.approximate_gap,
-                             self.getName())
-        return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION if exact
-                                else ob.PlannerStatus.APPROXIMATE_SOLUTION)
+        return self._hand_over(pdef, self._core.path(), self._core.solved,
+                               self._core.approximate_gap)
 
     def getPlannerData(self, data) -> None:  # noqa: N802 - OMPL's name
         """The roadmap: start and goal milestones as start and goal vertices, every edge in
@@ -169,20 +114,7 @@ class ReedsSheppPRMstar(ob.Planner):
         if self._core is None:
             return
         poses, ends, _ = self._core.edges()
-        starts, goals = set(self._core.starts), set(self._core.goals)
-        states = []
-        for i, pose in enumerate(poses):
-            state = ob.State(self._space)
-            set_pose(state(), pose)
-            states.append(state)
-            vertex = ob.PlannerDataVertex(state())
-            if i in starts:
-                data.addStartVertex(vertex)
-            elif i in goals:
-                data.addGoalVertex(vertex)
-            else:
-                data.addVertex(vertex)
+        self._add_vertices(data, poses, set(self._core.starts), set(self._core.goals))
         for a, b in ends.tolist():
             data.addEdge(a, b)
             data.addEdge(b, a)
-        self._data_states = states  # the vertices point into these states

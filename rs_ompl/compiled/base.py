@@ -1,0 +1,111 @@
+"""What the compiled planners share as OMPL planners: :class:`CompiledPlanner`, an
+``ob.Planner`` on :class:`rs_ompl.ompl_plugin.state_space.GeometricReedsSheppStateSpace` whose
+work is done by a compiled core (a tree or a roadmap) built in ``setup``."""
+
+from __future__ import annotations
+
+import math
+
+from ..ompl_plugin.compat import ob, og, set_pose
+from ..ompl_plugin.state_space import GeometricReedsSheppStateSpace
+from ..world.collision import World
+
+
+class CompiledPlanner(ob.Planner):
+    """The common part of :class:`rs_ompl.compiled.planner.ReedsSheppRRTstar` and
+    :class:`rs_ompl.compiled.prm_planner.ReedsSheppPRMstar`.
+
+    ``si``: space information of a :class:`GeometricReedsSheppStateSpace` with bounds;
+    ``world``: the :class:`rs_ompl.world.World` its validity checker uses; ``step``: the
+    motion validator's ``max_gap`` (metres). Progress properties ``iterations INTEGER`` and
+    ``best cost REAL``; ``iteration_limit`` stops it after that many iterations in all.
+    Subclasses give ``_build()`` (their compiled core, with ``iterations`` and
+    ``best_cost``) and may extend :meth:`clear`.
+    """
+
+    def __init__(self, si, world: World, step: float, name: str):
+        super().__init__(si, name)
+        space = si.getStateSpace()
+        if not isinstance(space, GeometricReedsSheppStateSpace):
+            raise TypeError("si: the compiled planners plan on GeometricReedsSheppStateSpace, "
+                            f"got {type(space).__name__}")
+        if not (math.isfinite(step) and step > 0):
+            raise ValueError(f"step must be a positive number of metres, got {step!r}")
+        self._space = space
+        self._world = world
+        self._step = float(step)
+        self.seed: int | None = None
+        #: stop after this many iterations in all (``None``: only the termination condition)
+        self.iteration_limit: int | None = None
+        self._core = None
+        self._starts = 0
+        self._data_states: list = []
+        self.addPlannerProgressProperty("iterations INTEGER", ob.PlannerProgressProperty(
+            lambda: str(self.iterations)))
+        self.addPlannerProgressProperty("best cost REAL", ob.PlannerProgressProperty(
+            lambda: str(self.best_cost)))
+
+    @property
+    def iterations(self) -> int:
+        return 0 if self._core is None else self._core.iterations
+
+    @property
+    def best_cost(self) -> float:
+        return math.inf if self._core is None else self._core.best_cost
+
+    @property
+    def core(self):
+        """The compiled core (``None`` before ``setup`` or the first solve)."""
+        return self._core
+
+    def _build(self):  # pragma: no cover - every subclass has its own
+        raise NotImplementedError
+
+    def setup(self) -> None:
+        """OMPL's ``Planner::setup``: the compiled core and its obstacle tables are built here
+        (about 0.1 s on a TPCAP case), outside the time ``solve`` is given, as OMPL's planners
+        prepare in ``setup``; a ``solve`` without it builds them itself."""
+        ob.Planner.setup(self)
+        if self._core is None:
+            self._core = self._build()
+
+    def clear(self) -> None:
+        ob.Planner.clear(self)
+        self._core = None
+        self._starts = 0
+        self._data_states = []
+
+    def _state(self, pose):
+        """An OMPL state of this space at ``pose``."""
+        state = ob.State(self._space)
+        set_pose(state(), pose)
+        return state
+
+    def _hand_over(self, pdef, poses, exact: bool, gap: float):
+        """The path through ``poses`` to the problem definition, exact or approximate at
+        ``gap`` from the goal; the status OMPL's planners return (TIMEOUT without poses)."""
+        if len(poses) == 0:
+            return ob.PlannerStatus(ob.PlannerStatus.TIMEOUT)
+        path = og.PathGeometric(self.getSpaceInformation())
+        for pose in poses:
+            state = self._state(pose)  # alive while the path copies it
+            path.append(state())
+        pdef.addSolutionPath(path, not exact, 0.0 if exact else gap, self.getName())
+        return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION if exact
+                                else ob.PlannerStatus.APPROXIMATE_SOLUTION)
+
+    def _add_vertices(self, data, poses, starts: set, goals: set) -> None:
+        """Every pose as a vertex of the planner data ``data`` (indices in ``starts`` as start
+        vertices, in ``goals`` as goal vertices); the states are kept alive with the planner,
+        as the vertices point into them."""
+        states = []
+        for i, pose in enumerate(poses):
+            states.append(self._state(pose))
+            vertex = ob.PlannerDataVertex(states[-1]())
+            if i in starts:
+                data.addStartVertex(vertex)
+            elif i in goals:
+                data.addGoalVertex(vertex)
+            else:
+                data.addVertex(vertex)
+        self._data_states = states
