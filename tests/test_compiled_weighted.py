@@ -14,6 +14,7 @@ from rs_ompl import Cost, shortest_path
 from rs_ompl.compiled import kernel as K
 from rs_ompl.compiled.core import RRTstarCore, RRTstarSettings
 from rs_ompl.compiled.footprint import obstacles
+from rs_ompl.compiled.pricing import rewired_cost
 from rs_ompl.rs.metrics import nonempty
 from rs_ompl.rs.paper import shortest_path_as_written
 from rs_ompl.rs.word_summary import shortest_split
@@ -135,7 +136,7 @@ def test_settings_refuse_a_cost_that_is_not_one():
 
 
 def _rule_case(new_cost, arrival_flips, has_child, cusp=3.0):
-    """_rewired_cost for neighbour u (cost 10, reached forward) through a new vertex v (reached
+    """rewired_cost for neighbour u (cost 10, reached forward) through a new vertex v (reached
     in no gear) by an edge of cost 2 whose curve v -> u ends forward or, flipped, backward."""
     from rs_ompl.compiled.index import grid_of
 
@@ -147,7 +148,7 @@ def _rule_case(new_cost, arrival_flips, has_child, cusp=3.0):
     t.child[u] = 3 if has_child else -1
     t.nbh[0], t.nbh_out[0], t.nbh_gl[0] = u, 2.0, 1
     t.nbh_g0[0] = 1 if arrival_flips else -1  # the curve v -> u ends in gear -nbh_g0
-    return K._rewired_cost(t, p, 0, v, new_cost)
+    return rewired_cost(t, 0, v, new_cost, p[K.CUSP])
 
 
 def test_a_rewiring_that_changes_the_arrival_gear_must_gain_a_cusp():

@@ -157,7 +157,7 @@ class RRTstarCore:
             outcome, done = K.run_chunk(self.tree, self.params, self.obstacles, self.bounds,
                                         self.goals, self._table, left)
             if outcome == K.WAIT:
-                self._answer()
+                self.answer_pending()
             elif outcome == K.SATISFIED:
                 break
             elapsed = time.perf_counter() - t0
@@ -166,7 +166,7 @@ class RRTstarCore:
                 self._chunk = int(min(max(rate * CHUNK_SECONDS, 8), 1 << 20))
         return outcome
 
-    def _answer(self) -> None:
+    def answer_pending(self) -> None:
         """FCL's answers for the poses the waiting iteration needs (stops at a collision)."""
         table = self._table
         self.waits += 1

@@ -25,8 +25,8 @@ from ..rs.jit import KERNEL_SOURCES, sources_hash
 
 _PACKAGE = Path(__file__).resolve().parents[1]
 _FILES = ("world/collision.py", "world/prefilter.py", "compiled/footprint.py", "compiled/heap.py",
-          "compiled/index.py", "compiled/kernel.py", "compiled/prm.py", "compiled/prm_search.py",
-          "rs/word_summary.py")
+          "compiled/index.py", "compiled/kernel.py", "compiled/pricing.py", "compiled/prm.py",
+          "compiled/prm_search.py", "rs/word_summary.py")
 # the math layer's compiled files are hashed by rs.jit already
 COMPILED_SOURCES = sources_hash(_PACKAGE / name for name in _FILES) ^ KERNEL_SOURCES
 

@@ -36,10 +36,10 @@ import numpy as np
 from ..rs.angles import wrap_angle
 from ..rs.geometric import distance_one
 from ..rs.sampling import curve_pose_kernel
-from ..rs.word_summary import shortest_split
 from .footprint import INVALID, PENDING, VALID, Workspace, motion_check, workspace
 from .index import insert, lists_of, lower_bound, near, nearest, next_uniform
 from .jitkey import kjit
+from .pricing import edge_costs, junction, price_neighbours, rewired_cost
 
 # ints: vertices, iterations, goal vertices, best goal vertex, next goal sample, motion checks,
 # poses tested, exact distance solves, approximate vertex, retrying (an iteration waits for FCL)
@@ -166,41 +166,6 @@ def _sample(t, p, bounds, goals):
 
 
 @kjit
-def _edge_costs(p, a, b, d):
-    """``(cost a -> b, cost b -> a, first gear, last gear)`` of the tree edges between poses
-    ``a`` and ``b`` at distance ``d``, and the gears of the first and last pieces of the
-    curve a -> b: costs ``d`` and no gears for the path length; with weights, the shortest
-    word a -> b priced as the car drives it (b -> a is its time reversal: forward and
-    backward swapped; a tree grown from the goal drives every edge child -> parent)."""
-    if p[REVERSE] == 1.0 and p[CUSP] == 0.0:
-        return d, d, 0, 0
-    forward, backward, cusps, g0, gl = shortest_split(a[0], a[1], a[2], b[0], b[1], b[2],
-                                                      p[RADIUS])
-    ahead = forward + p[REVERSE] * backward + p[CUSP] * cusps
-    behind = backward + p[REVERSE] * forward + p[CUSP] * cusps
-    if p[BACKWARDS] != 0.0:
-        return behind, ahead, g0, gl
-    return ahead, behind, g0, gl
-
-
-@kjit
-def _junction(p, last, first):
-    """The cusp weight when a vertex reached by a curve ending in gear ``last`` leaves by one
-    starting in gear ``first`` (a gear change at the vertex), else 0. The rule is the same
-    for a tree grown from the goal: driving both curves reversed flips both gears."""
-    return p[CUSP] if last != 0 and first != 0 and last != first else 0.0
-
-
-@kjit
-def _price_neighbours(t, p, k):
-    """``nbh_in`` / ``nbh_out``: the edge costs between each neighbour and the new vertex,
-    with the gears of the curve neighbour -> new."""
-    for i in range(k):
-        t.nbh_in[i], t.nbh_out[i], t.nbh_g0[i], t.nbh_gl[i] = _edge_costs(
-            p, t.poses[t.nbh[i]], t.new, t.nbh_d[i])
-
-
-@kjit
 def _sort_by_cost(t, k):
     """``order[:k]``: neighbour positions by cost through them, ties by position."""
     for i in range(k):
@@ -246,7 +211,7 @@ def _update_child_costs(t, p, v):
         top -= 1
         u = t.stack[top]
         w = t.parent[u]
-        t.cost[u] = t.cost[w] + _junction(p, t.gear_last[w], t.gear_first[u]) + t.inc[u]
+        t.cost[u] = t.cost[w] + junction(p[CUSP], t.gear_last[w], t.gear_first[u]) + t.inc[u]
         c = t.child[u]
         while c >= 0:
             t.stack[top] = c
@@ -261,7 +226,7 @@ def _choose_parent(t, p, obs, table, k, nv, d_new):
     new = t.new
     for i in range(k):
         u = t.nbh[i]
-        t.costs[i] = t.cost[u] + _junction(p, t.gear_last[u], t.nbh_g0[i]) + t.nbh_in[i]
+        t.costs[i] = t.cost[u] + junction(p[CUSP], t.gear_last[u], t.nbh_g0[i]) + t.nbh_in[i]
         t.valid[i] = 0
     _sort_by_cost(t, k)
     for j in range(k):
@@ -278,23 +243,9 @@ def _choose_parent(t, p, obs, table, k, nv, d_new):
             t.valid[i] = 1
             return v, t.costs[i], t.nbh_in[i], t.nbh_g0[i], t.nbh_gl[i]
         t.valid[i] = -1
-    inc, _, g0, gl = _edge_costs(p, t.poses[nv], new, d_new)
-    return nv, t.cost[nv] + _junction(p, t.gear_last[nv], g0) + inc, inc, g0, gl
-
-
-@kjit
-def _rewired_cost(t, p, i, v, new_cost):
-    """The cost of neighbour ``i`` through the new vertex ``v`` (cost ``new_cost``), or
-    ``inf`` when that would not lower it, or when it changes the gear the neighbour is reached
-    in and lowers its cost by less than a cusp (its children's gear changes could then cost
-    more: costs in the tree must only fall)."""
-    u = t.nbh[i]
-    through = new_cost + _junction(p, t.gear_last[v], -t.nbh_gl[i]) + t.nbh_out[i]
-    if not through < t.cost[u]:
-        return math.inf
-    if -t.nbh_g0[i] != t.gear_last[u] and t.child[u] >= 0 and through + p[CUSP] > t.cost[u]:
-        return math.inf
-    return through
+    inc, _, g0, gl = edge_costs(t.poses[nv], new, d_new, p[RADIUS], p[REVERSE], p[CUSP],
+                                 p[BACKWARDS])
+    return nv, t.cost[nv] + junction(p[CUSP], t.gear_last[nv], g0) + inc, inc, g0, gl
 
 
 @kjit
@@ -303,7 +254,7 @@ def _check_rewires(t, p, obs, table, k, parent, new_cost, gl):
     ``gl``); False when FCL must answer."""
     for i in range(k):
         v = t.nbh[i]
-        through = new_cost + _junction(p, gl, -t.nbh_gl[i]) + t.nbh_out[i]
+        through = new_cost + junction(p[CUSP], gl, -t.nbh_gl[i]) + t.nbh_out[i]
         if v != parent and t.valid[i] == 0 and through < t.cost[v]:
             t.ints[CHECKS] += 1
             ok = motion_check(obs, t.new, t.poses[v], p[RADIUS], p[STEP], table,
@@ -347,7 +298,7 @@ def _commit(t, p, goals, k, parent, new_cost, inc, g0, gl):
         u = t.nbh[i]
         if u == parent or t.valid[i] != 1:
             continue
-        through = _rewired_cost(t, p, i, v, new_cost)
+        through = rewired_cost(t, i, v, new_cost, p[CUSP])
         if through < math.inf:
             _unlink(t, u)
             _link(t, u, v)
@@ -407,7 +358,7 @@ def iterate(t, p, obs, bounds, goals, table):
     r = min(p[RANGE], p[R_RRT] * (math.log(card) / card) ** p[INV_DIM])
     k = near(t.grid, t.cell_head, t.cell_next, t.poses, t.new, p[RADIUS], r, t.nbh, t.nbh_d,
              t.ints[SOLVES:SOLVES + 1])
-    _price_neighbours(t, p, k)
+    price_neighbours(t, k, p[RADIUS], p[REVERSE], p[CUSP], p[BACKWARDS])
     parent, new_cost, inc, g0, gl = _choose_parent(t, p, obs, table, k, nv, d)
     if parent == -2 or not _check_rewires(t, p, obs, table, k, parent, new_cost, gl):
         return WAIT

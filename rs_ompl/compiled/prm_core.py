@@ -73,7 +73,8 @@ class PRMstarCore:
         self._path: list[int] = []
         self._approximate: tuple[list[int], float] | None = None
 
-    _answer = RRTstarCore._answer  # FCL answers the waiting iteration's poses (one batch)
+    # FCL answers the waiting iteration's poses (one batch), as for the RRT*
+    answer_pending = RRTstarCore.answer_pending
 
     @property
     def iterations(self) -> int:
@@ -116,7 +117,7 @@ class PRMstarCore:
             if P.connect(self.roadmap, self.params, self.obstacles, self._table, x, y,
                          yaw) == P.DONE:
                 return self.vertices - 1
-            self._answer()
+            self.answer_pending()
 
     def add_start(self, pose) -> int:
         """Add a start milestone (connected to its nearest vertices); its index."""
@@ -153,7 +154,7 @@ class PRMstarCore:
             outcome, done = P.run_chunk(self.roadmap, self.params, self.obstacles,
                                         self.bounds, self._table, left)
             if outcome == P.WAIT:
-                self._answer()
+                self.answer_pending()
             elapsed = time.perf_counter() - t0
             if outcome == P.DONE and done > 0:
                 rate = done / max(elapsed, 1e-6)
