@@ -54,9 +54,7 @@ class OptimizeSettings:
     poses around each (normal, ``sigma_xy`` metres, ``sigma_yaw`` radians); ``max_nodes``:
     nodes at most per round; ``reach_radii``: only nodes at most this many turning radii
     apart are joined; ``max_rounds``: rounds at most; ``min_gain``: a round that gains less
-    (metres of weighted cost) ends the search; ``wide_gain``: before the wide round, a local
-    round that gains less than this (metres) ends the local rounds; ``seed``: of the
-    perturbations."""
+    (metres of weighted cost) ends the search; ``seed``: of the perturbations."""
 
     spacing: float = 1.0
     perturbations: int = 2
@@ -65,7 +63,6 @@ class OptimizeSettings:
     max_nodes: int = 240
     reach_radii: float = 4.0
     max_rounds: int = 5
-    wide_gain: float = 0.05
     min_gain: float = 0.05
     seed: int = 20261217
 
@@ -110,11 +107,8 @@ class EdgeCheck:
 
     checks: tuple
 
-    def free(self, path: Path) -> bool:
-        return any(not any_invalid(path.sample(step)) for any_invalid, step in self.checks)
-
     def free_curve(self, steering: Steering, a, b, start_gear: int) -> bool:
-        """:meth:`free` of ``steering.path(a, b, start_gear)``, without building the path."""
+        """Whether ``steering.path(a, b, start_gear)`` is free, without building the path."""
         return any(not any_invalid(steering.samples(a, b, start_gear, step))
                    for any_invalid, step in self.checks)
 
@@ -293,9 +287,6 @@ def optimize(paths: list[Path], steering: Steering, check: EdgeCheck,
         if k == 2 and gained < settings.min_gain:
             break  # the wide round gained nothing: the local rounds would repeat themselves
         gained = 0.0
-        # before a wide round, local rounds that gain less than wide_gain give way to it
-        stop = settings.min_gain if k or len(phases) == 1 else \
-            max(settings.min_gain, settings.wide_gain)
         for _ in range(1 if wide else settings.max_rounds):
             if not best or time.perf_counter() >= deadline:
                 break
@@ -308,7 +299,7 @@ def optimize(paths: list[Path], steering: Steering, check: EdgeCheck,
             gained = best_cost - cost
             if gained > 0.0:
                 best, best_cost = found, cost
-            if gained < stop:
+            if gained < settings.min_gain:
                 break
     return OptimizeResult(best, before, best_cost, rounds, len(memo), time.perf_counter() - t0)
 
