@@ -30,6 +30,7 @@ from numba import njit, prange
 from .geometric import in_domain, relative_goal, solve
 from .jit import KERNEL_SOURCES
 from .metrics import EMPTY_LENGTH
+from .weighted_cusps import cusp_arc, other_words
 from .weighted_words import (
     INF,
     NO_LENGTHS,
@@ -37,9 +38,7 @@ from .weighted_words import (
     ccc_words,
     cost_weights,
     csc_words,
-    cusp_arc,
     gear_changes,
-    other_words,
     word_cost,
 )
 from .words import COUNT, GEAR, INDEX, STEER
