@@ -10,7 +10,16 @@ import math
 import numpy as np
 from numba import njit
 
-from .weighted_words import HALF_PI, INF, offer, snap_arc, word_floor
+from .weighted_words import (
+    HALF_PI,
+    INF,
+    beaten,
+    offer,
+    snap_arc,
+    split_floor,
+    turn_floor,
+    word_floor,
+)
 
 # --- C|C_b S C, C S C_b|C and C|C_b S C_b|C: a cusp beside an arc that meets the straight ---
 #
@@ -45,6 +54,20 @@ def _cusp_arc_of(arcs, gear):
     """``(b, cos b, sin b)`` of :func:`cusp_arc` for a straight in ``gear`` (from
     :func:`cusp_arcs`)."""
     return (arcs[0], arcs[1], arcs[2]) if gear > 0 else (arcs[3], arcs[4], arcs[5])
+
+
+@njit(cache=True, inline="always")
+def _pair_floor(fixed, gear, turn, same, shortest, weights):
+    """The least cost of a word with ``fixed`` radii in ``gear`` (its cusp arcs and straight),
+    every other piece in ``gear`` but the two outer arcs, whose sum (``same``), else
+    difference, is ``turn`` modulo 2 pi (:func:`turn_floor`), one of them in the other gear;
+    with the cusp of the inner arcs against the start gear, the only gear change certain
+    whatever pieces vanish."""
+    reverse, cusp, start_gear = weights[0], weights[1], weights[2]
+    forward, backward = (fixed, 0.0) if gear > 0 else (0.0, fixed)
+    changes = 1.0 if start_gear != 0 and gear != start_gear else 0.0
+    return split_floor(forward, backward, turn_floor(turn, same), shortest, reverse) + \
+        cusp * changes
 
 
 @njit(cache=True, inline="always")
@@ -90,6 +113,9 @@ def _ccsc(best, goal, solve_goal, v, shortest, weights, arcs, backwards):
                 if s < 0.0 or (b + s) * gw + cusp * (word_floor(4, gears, 0.0, 1.0, 1.0,
                                                              start_gear)) >= best[0]:
                     continue
+                if beaten(_pair_floor(b + s, g2, g1 * k1 * phi - b, k3 != k1, shortest,
+                                      weights), best[0]):
+                    continue
                 h = math.atan2(dy, dx) - math.atan2(num, g2 * math.sqrt(q))
                 t = snap_arc(g1 * k1 * (h + g2 * k1 * b))
                 u = snap_arc(g2 * k3 * (phi - h))
@@ -126,6 +152,10 @@ def _ccscc(best, goal, v, shortest, weights, arcs):
                 s = math.sqrt(q) - 4.0 * sb  # the root with g2 cos(delta - h) >= 0
                 gw = 1.0 if g2 > 0 else reverse
                 if s < 0.0 or (2.0 * b + s) * gw + 2.0 * cusp >= best[0]:
+                    continue
+                if beaten(_pair_floor(2.0 * b + s, g2, g1 * k1 * phi - (2.0 * b if k3 != k1
+                                                                        else 0.0),
+                                      k3 != k1, shortest, weights), best[0]):
                     continue
                 h = math.atan2(dy, dx) - math.atan2(num, g2 * math.sqrt(q))
                 t = snap_arc(g1 * k1 * (h + g2 * k1 * b))

@@ -23,6 +23,15 @@ ARC_SNAP = 1e-12
 END_REL = 1e-10
 END_ROUNDING = 1e-12
 INF = math.inf
+# The bounds below (:func:`turn_floor`, :func:`split_floor`) are computed with rounding, by
+# other operations than the cost they bound: a word is skipped only when its bound exceeds the
+# best cost so far by BOUND_REL of itself plus BOUND_ABS radii (:func:`beaten`), far more than
+# that rounding, so that a bound never skips a word the cost comparison would have kept.
+BOUND_REL = 1e-12
+BOUND_ABS = 1e-9
+# A turn floor within TURN_GUARD of a full turn is taken as 0: the arcs' own rounding (and
+# their snap to 0, ARC_SNAP) may put their sum just past the full turn, near 0.
+TURN_GUARD = 1e-9
 # best: (cost, count, steer tuple, gear tuple, length tuple)
 NO_STEPS = (0, 0, 0, 0, 0)
 NO_LENGTHS = (0.0, 0.0, 0.0, 0.0, 0.0)
@@ -83,6 +92,31 @@ def word_floor(n, gears, shortest, reverse, cusp, start_gear):
 
 
 @njit(cache=True, inline="always")
+def beaten(bound, best):
+    """Whether a word whose cost is at least ``bound`` (up to rounding) cannot beat ``best``."""
+    return bound - BOUND_REL * abs(bound) - BOUND_ABS >= best
+
+
+@njit(cache=True, inline="always")
+def turn_floor(a, same):
+    """The least ``t + u`` of two arcs in ``[0, 2 pi)`` whose sum (``same``), else difference,
+    is ``a`` modulo 2 pi: the heading the pair of arcs must turn."""
+    w = wrap_arc(a)
+    if w > TWO_PI - TURN_GUARD:
+        w = 0.0
+    return w if same else min(w, TWO_PI - w)
+
+
+@njit(cache=True, inline="always")
+def split_floor(forward, backward, either, shortest, reverse):
+    """The least forward + ``reverse`` x backward length of a path at least ``shortest`` long
+    with at least ``forward`` forward, ``backward`` backward and ``either`` more in either
+    gear: ``forward + reverse backward + either``, and ``shortest + (reverse - 1) backward``
+    (reverse >= 1)."""
+    return max(forward + reverse * backward + either, shortest + (reverse - 1.0) * backward)
+
+
+@njit(cache=True, inline="always")
 def offer(best, n, steers, gears, lengths, goal, weights):
     """``best`` or the candidate, whichever is cheaper (the candidate only if it reaches)."""
     c = word_cost(n, gears, lengths, weights[0], weights[1], weights[2], weights[3])
@@ -105,7 +139,7 @@ def csc_words(best, goal, v, shortest, weights):
     a circle of steer ``k`` is at ``centre + k (sin h, -cos h)``."""
     x, y, phi = goal
     sp, vers, cover = v
-    reverse, cusp, start_gear = weights[0], weights[1], weights[2]
+    reverse, cusp, start_gear, empty = weights[0], weights[1], weights[2], weights[3]
     for k1 in (1, -1):
         for k3 in (1, -1):
             dx = x - k3 * sp
@@ -121,7 +155,14 @@ def csc_words(best, goal, v, shortest, weights):
                     if q < 0.0:
                         continue
                     s = math.sqrt(q)
-                if s * (1.0 if g > 0 else reverse) >= best[0]:  # the arcs only add
+                gw = 1.0 if g > 0 else reverse
+                if s * gw >= best[0]:  # the arcs only add
+                    continue
+                # the arcs turn the heading g k1 phi (k1 = k3: sum; else: difference)
+                low = s + turn_floor(g * k1 * phi, k1 == k3)
+                cusps = cusp if start_gear != 0 and g != start_gear and low > 4.0 * empty \
+                    else 0.0  # (then some piece is not empty)
+                if beaten(gw * max(low, shortest) + cusps, best[0]):
                     continue
                 if k1 == k3:
                     h = math.atan2(g * dy, g * dx) if s > 0.0 else 0.0
