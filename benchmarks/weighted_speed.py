@@ -23,11 +23,14 @@ import time
 import numpy as np
 
 from rs_ompl import Cost, distances
+from rs_ompl.planning.problem import PARKING_COST
 from rs_ompl.rs import solver
 
 WEIGHTED_ONE = solver.weighted_rows_serial
 PLAIN_ONE = solver.distance_rows_serial
-COSTS = (Cost(1.0, 1.0), Cost(1.0, 5.0), Cost(2.0, 0.0), Cost(2.0, 5.0), Cost(5.0, 20.0))
+# the planner's default (rs_ompl.planning.problem.PARKING_COST) first, then the issue's
+COSTS = (PARKING_COST, Cost(1.0, 1.0), Cost(1.0, 5.0), Cost(2.0, 0.0), Cost(2.0, 5.0),
+         Cost(5.0, 20.0))
 
 
 def timed(fn, *args, **kwargs):
@@ -80,9 +83,10 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", default="weighted-results")
+    ap.add_argument("--note", default="", help="a note stored in the results file")
     args = ap.parse_args()
     rng = np.random.default_rng(args.seed)
-    result = {"pairs": args.pairs, "repeats": args.repeats, "seed": args.seed,
+    result = {"note": args.note, "pairs": args.pairs, "repeats": args.repeats, "seed": args.seed,
               "machine": f"{platform.processor() or platform.machine()}, "
                          f"{os.cpu_count()} cores", "load_average_before": os.getloadavg()[0],
               "sets": {}}

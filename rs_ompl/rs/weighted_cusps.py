@@ -189,32 +189,58 @@ _REST_STEER, _REST_GEAR = _rest_tables()
 
 
 @njit(cache=True, inline="always")
-def _base_solutions(b, rdx, rdy, p):
+def _root_floor(u, gears, p, two, shortest, weights):
+    """The least cost of a CC|CC (``two``: middle arcs ``u`` in both gears, outer arcs turning
+    ``p + 2 u``) or C|CC|C (middle arcs ``u`` in the gear of ``gears[1]``, the outer arcs'
+    difference ``p``) word with middle arcs ``u``."""
+    reverse, cusp, start_gear, empty = weights[0], weights[1], weights[2], weights[3]
+    changes = 0.0
+    if u > empty:  # the middle arcs are pieces: their gear changes are certain
+        changes = (1.0 if two else 0.0) + (1.0 if start_gear != 0 and gears[1] != start_gear
+                                           else 0.0)
+    if two:
+        low = split_floor(u, u, turn_floor(p + 2.0 * u, True), shortest, reverse)
+    else:
+        low = split_floor(2.0 * u if gears[1] > 0 else 0.0, 2.0 * u if gears[1] < 0 else 0.0,
+                          turn_floor(p, False), shortest, reverse)
+    return low + cusp * changes
+
+
+@njit(cache=True, inline="always")
+def _base_solutions(b, rdx, rdy, p, ar, gears, shortest, weights, bound):
     """Reeds and Shepp's closed forms (as in :mod:`rs_ompl.reference.exhaustive`) of base ``b``
     for a goal with heading ``p`` whose right circle is at ``(rdx, rdy)`` from the start's
-    left circle: up to two length tuples in base order (INF first length: none)."""
+    left circle, at angle ``ar`` (NaN: not yet computed): up to two length tuples in base
+    order (INF first length: none, or a root whose :func:`_root_floor` cannot beat
+    ``bound``), and ``ar``."""
     none = (INF, 0.0, 0.0, 0.0, 0.0)
     dr2 = rdx * rdx + rdy * rdy
     if b == 1:  # L|RL|R
         if dr2 < 4.0 or dr2 > 20.0:
-            return none, none
-        ar = math.atan2(rdy, rdx)
+            return none, none, ar
         cu = (20.0 - dr2) / 16.0
         u = math.acos(cu)
+        if beaten(_root_floor(u, gears, p, False, shortest, weights), bound):
+            return none, none, ar
+        ar = math.atan2(rdy, rdx) if ar != ar else ar
         t = snap_arc(ar + HALF_PI + math.atan2(math.sin(u), 2.0 - cu))
-        return (t, u, u, snap_arc(t - p), 0.0), none
+        return (t, u, u, snap_arc(t - p), 0.0), none, ar
     d = math.sqrt(dr2)  # LR|LR: d = 2 |1 - 2 cos u|, two roots
     if d > 6.0:
-        return none, none
-    ar = math.atan2(rdy, rdx)
-    first = none
+        return none, none, ar
+    first = second = none
     if d <= 2.0:
         u = math.acos(min(0.5 + 0.25 * d, 1.0))
-        t = snap_arc(ar + HALF_PI + u)
-        first = (t, u, u, snap_arc(p - t + 2.0 * u), 0.0)
+        if not beaten(_root_floor(u, gears, p, True, shortest, weights), bound):
+            ar = math.atan2(rdy, rdx) if ar != ar else ar
+            t = snap_arc(ar + HALF_PI + u)
+            first = (t, u, u, snap_arc(p - t + 2.0 * u), 0.0)
     u = math.acos(max(0.5 - 0.25 * d, -1.0))
-    t = snap_arc(ar - HALF_PI + u)
-    return first, (t, u, u, snap_arc(p - t + 2.0 * u), 0.0)
+    if not beaten(_root_floor(u, gears, p, True, shortest, weights), bound):
+        ar = math.atan2(rdy, rdx) if ar != ar else ar
+        t = snap_arc(ar - HALF_PI + u)
+        second = (t, u, u, snap_arc(p - t + 2.0 * u), 0.0)
+    return first, second, ar
 
 
 @njit(cache=True, inline="always")
@@ -230,13 +256,15 @@ def _rest(best, goal, v, shortest, weights):
         flip = ((t & 1) > 0) != ((t & 2) > 0)
         p = -phi if flip else phi
         rdx, rdy = x + (-sp if flip else sp), y - cover
+        ar = math.nan  # the direction of (rdx, rdy), computed once, when first needed
         for b in range(2):
             st = _REST_STEER[b, t]
             gr = _REST_GEAR[b, t]
             gears = (gr[0], gr[1], gr[2], gr[3], 0)
             if word_floor(4, gears, shortest, reverse, cusp, start_gear) >= best[0]:
                 continue
-            first, second = _base_solutions(b, rdx, rdy, p)
+            first, second, ar = _base_solutions(b, rdx, rdy, p, ar, gears, shortest, weights,
+                                                best[0])
             for lengths in (first, second):
                 if lengths[0] < INF:
                     best = offer(best, 4, (st[0], st[1], st[2], st[3], 0), gears, lengths,

@@ -29,6 +29,12 @@ INF = math.inf
 # that rounding, so that a bound never skips a word the cost comparison would have kept.
 BOUND_REL = 1e-12
 BOUND_ABS = 1e-9
+# The family's words may undercut the kernel's shortest length where their closed form is
+# ill-conditioned (an acos or sqrt next to 0: tiny goals, touching circles) and still reach the
+# goal within END_REL / END_ROUNDING; a bound built on that length (:func:`split_floor`) is
+# lowered by SHORTEST_SLACK x (1 + shortest) x reverse radii (on 2.5e7 pair/cost rows with
+# 1e-9 alone, 95 rows of tiny goals, lengths about 6e-8, undercut it by 3.6e-9).
+SHORTEST_SLACK = 1e-6
 # A turn floor within TURN_GUARD of a full turn is taken as 0: the arcs' own rounding (and
 # their snap to 0, ARC_SNAP) may put their sum just past the full turn, near 0.
 TURN_GUARD = 1e-9
@@ -112,8 +118,10 @@ def split_floor(forward, backward, either, shortest, reverse):
     """The least forward + ``reverse`` x backward length of a path at least ``shortest`` long
     with at least ``forward`` forward, ``backward`` backward and ``either`` more in either
     gear: ``forward + reverse backward + either``, and ``shortest + (reverse - 1) backward``
-    (reverse >= 1)."""
-    return max(forward + reverse * backward + either, shortest + (reverse - 1.0) * backward)
+    (reverse >= 1), less its slack (``SHORTEST_SLACK``)."""
+    slack = SHORTEST_SLACK * (1.0 + shortest) * reverse
+    return max(forward + reverse * backward + either,
+               shortest + (reverse - 1.0) * backward - slack)
 
 
 @njit(cache=True, inline="always")
@@ -144,17 +152,19 @@ def csc_words(best, goal, v, shortest, weights):
         for k3 in (1, -1):
             dx = x - k3 * sp
             dy = y - k1 * (vers if k1 == k3 else cover)  # without cancellation (geometric.py)
+            s = delta = math.nan  # the straight and the direction of D: both gears share them
             for g in (1, -1):
                 gears = (g, g, g, 0, 0)
                 if word_floor(3, gears, shortest, reverse, cusp, start_gear) >= best[0]:
                     continue
-                if k1 == k3:  # outer tangent: D = g s (cos h, sin h)
-                    s = math.hypot(dx, dy)
-                else:  # inner tangent: D = g s (cos h, sin h) - 2 k1 (-sin h, cos h)
-                    q = dx * dx + dy * dy - 4.0
-                    if q < 0.0:
-                        continue
-                    s = math.sqrt(q)
+                if s != s:
+                    if k1 == k3:  # outer tangent: D = g s (cos h, sin h)
+                        s = math.hypot(dx, dy)
+                    else:  # inner tangent: D = g s (cos h, sin h) - 2 k1 (-sin h, cos h)
+                        q = dx * dx + dy * dy - 4.0
+                        if q < 0.0:
+                            break
+                        s = math.sqrt(q)
                 gw = 1.0 if g > 0 else reverse
                 if s * gw >= best[0]:  # the arcs only add
                     continue
@@ -162,12 +172,13 @@ def csc_words(best, goal, v, shortest, weights):
                 low = s + turn_floor(g * k1 * phi, k1 == k3)
                 cusps = cusp if start_gear != 0 and g != start_gear and low > 4.0 * empty \
                     else 0.0  # (then some piece is not empty)
-                if beaten(gw * max(low, shortest) + cusps, best[0]):
+                if beaten(gw * low + cusps, best[0]):  # (gw shortest: the floor above)
                     continue
                 if k1 == k3:
                     h = math.atan2(g * dy, g * dx) if s > 0.0 else 0.0
                 else:
-                    h = math.atan2(dy, dx) + math.atan2(2.0 * k1, g * s)
+                    delta = math.atan2(dy, dx) if delta != delta else delta
+                    h = delta + math.atan2(2.0 * k1, g * s)
                 lengths = (snap_arc(g * k1 * h), s, snap_arc(g * k3 * (phi - h)), 0.0, 0.0)
                 best = offer(best, 3, (k1, 0, k3, 0, 0), gears, lengths, goal, weights)
     return best
@@ -184,6 +195,14 @@ def ccc_words(best, goal, v, shortest, weights):
     x, y, phi = goal
     sp, vers, _ = v
     reverse, cusp, start_gear = weights[0], weights[1], weights[2]
+    low = INF  # the least floor of the 8 gear patterns: none below the best, no CCC to solve
+    for g1 in (1, -1):
+        for g2 in (1, -1):
+            for g3 in (1, -1):
+                low = min(low, word_floor(3, (g1, g2, g3, 0, 0), shortest, reverse, cusp,
+                                          start_gear))
+    if low >= best[0]:
+        return best
     for k1 in (1, -1):
         dx = x - k1 * sp
         dy = y - k1 * vers
