@@ -8,7 +8,9 @@ Pairs: positions uniform in [-10, 10]^2 m, any heading, turning radius 1 m (the 
 For each cost: the batch kernel on one thread (``solver.weighted_rows_serial``, compiled
 without threads, as ``distances`` runs batches under 1000 pairs) and ``distances(...,
 cost=...)`` on all threads, against the unweighted kernel on the same pairs, timed alternately
-(best of ``--repeats``), and the ratio per pair. Writes ``OUT/weighted_speed.json``. Not a test.
+(best of ``--repeats``), and the ratio per pair; the one-thread kernels also by the thread's
+CPU time (``time.thread_time``: on a shared machine it leaves out the waits for a core).
+Writes ``OUT/weighted_speed.json``. Not a test.
 """
 
 from __future__ import annotations
@@ -39,6 +41,14 @@ def timed(fn, *args, **kwargs):
     return time.perf_counter() - t
 
 
+def cpu_timed(fn, *args):
+    """CPU time of the calling thread (for the one-thread kernels: unlike the wall clock, it
+    does not count the time the thread waits for a core another process holds)."""
+    t = time.thread_time()
+    fn(*args)
+    return time.thread_time() - t
+
+
 def pair_sets(rng, n):
     a = np.column_stack([rng.uniform(-10, 10, (n, 2)), rng.uniform(-math.pi, math.pi, n)])
     b = np.column_stack([rng.uniform(-10, 10, (n, 2)), rng.uniform(-math.pi, math.pi, n)])
@@ -57,21 +67,27 @@ def compare(a, b, repeats):
     for cost in COSTS:
         w = (cost.reverse, cost.cusp, 0)
         WEIGHTED_ONE(a[:10], b[:10], 1.0, 10, *w)  # compile outside the timing
-        t_plain = t_weighted = t_plain_all = t_weighted_all = math.inf
+        t_plain = t_weighted = t_plain_all = t_weighted_all = c_plain = c_weighted = math.inf
         for _ in range(repeats):  # alternate, so that load changes hit both alike
             t_plain = min(t_plain, timed(PLAIN_ONE, a, b, 1.0, n, True))
             t_weighted = min(t_weighted, timed(WEIGHTED_ONE, a, b, 1.0, n, *w))
+            c_plain = min(c_plain, cpu_timed(PLAIN_ONE, a, b, 1.0, n, True))
+            c_weighted = min(c_weighted, cpu_timed(WEIGHTED_ONE, a, b, 1.0, n, *w))
             t_plain_all = min(t_plain_all, timed(distances, a, b, 1.0))
             t_weighted_all = min(t_weighted_all, timed(distances, a, b, 1.0, cost=cost))
         rows[str(cost)] = {
             "one_thread_us_per_pair": {"unweighted": 1e6 * t_plain / n,
                                        "weighted": 1e6 * t_weighted / n},
             "one_thread_ratio": t_weighted / t_plain,
+            "one_thread_cpu_us_per_pair": {"unweighted": 1e6 * c_plain / n,
+                                           "weighted": 1e6 * c_weighted / n},
+            "one_thread_cpu_ratio": c_weighted / c_plain,
             "distances_all_threads_us_per_pair": {"unweighted": 1e6 * t_plain_all / n,
                                                   "weighted": 1e6 * t_weighted_all / n},
             "all_threads_ratio": t_weighted_all / t_plain_all,
         }
-        print(f"  {cost}: one thread x{t_weighted / t_plain:.2f} "
+        print(f"  {cost}: one thread x{t_weighted / t_plain:.2f} (CPU time "
+              f"x{c_weighted / c_plain:.2f}) "
               f"({1e6 * t_weighted / n:.3f} vs {1e6 * t_plain / n:.3f} us), all threads "
               f"x{t_weighted_all / t_plain_all:.2f}", flush=True)
     return rows

@@ -16,8 +16,11 @@ and the shortest path of the geometric kernel itself, which seeds the search: ev
 costs at least its length, so a word whose cheapest conceivable cost (the shortest length,
 times ``reverse`` if it only reverses, plus ``cusp`` per gear change it must make) cannot beat
 the best so far is skipped unsolved; a shortest path that drives forward only, with no gear
-change, is optimal at once. Every other candidate is integrated in closed form and dropped
-unless it reaches the goal.
+change, is optimal at once. Tighter bounds (the straight and cusp arcs in closed form plus the
+turn the outer arcs must make, :func:`rs_ompl.rs.weighted_words.turn_floor` and
+:func:`~rs_ompl.rs.weighted_words.split_floor`) skip a word before its ``atan2``; a bound skips
+only what the cost comparison would reject (``beaten``). Every other candidate is integrated in
+closed form and dropped unless it reaches the goal.
 """
 
 from __future__ import annotations
