@@ -66,6 +66,27 @@ def test_bounds_change_no_answer(monkeypatch, start_gear):
             assert got[1:4] == want[1:4], (c, i)
 
 
+# Goals about 3e-8 radii away where C|CC|C's acos is ill-conditioned: its words undercut the
+# shortest length by 3.6e-9, beyond BOUND_ABS (the SHORTEST_SLACK of split_floor keeps them).
+UNDERCUT = (((-31.103678622274224, -44.97778538770775, 0.1283379607161641),
+             (-31.1036786222772, -44.97778538770813, 0.1283379607171642), 8.940396512002735e-08),
+            ((-43.588348242614494, 13.964793331925172, 1.1336726543339877),
+             (-43.58834824261492, 13.964793331924266, 1.1336726543349878), 2.1900044757816314e-07),
+            ((-34.056407927443985, 48.58532441389791, 3.0743190644194733),
+             (-34.05640792744199, 48.58532441389777, 3.0743190644194733), 8.940496565301714e-08))
+
+
+@pytest.mark.parametrize(("start", "goal", "cost"), UNDERCUT)
+def test_words_that_undercut_the_shortest_length_are_kept(start, goal, cost):
+    """Where a word of the family is shorter than the kernel's shortest length (rounding in an
+    ill-conditioned closed form), a bound built on that length skips nothing: the cheapest such
+    word wins, as without the bounds (a C|CC|C at reverse 2; the cost of the kernel before the
+    bounds, 21897ce)."""
+    c, n, steers, gears, lengths = weighted.weighted_solve(*start, *goal, 1.0, 2.0, 0.0, 0)
+    assert n == 4 and gears == (1, -1, -1, 1, 0)
+    assert c == cost
+
+
 def test_turn_floor_is_the_least_turn():
     """The least t + u of arcs in [0, 2 pi) turning ``a`` (sum or difference), by brute force
     on a grid of arcs; 0 a hair below a full turn."""
