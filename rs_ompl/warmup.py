@@ -104,11 +104,11 @@ def _exercise() -> None:
     nodes = np.array([a, b, a])
     distances(nodes, nodes[1], 1.0)  # the optimizer's heuristic: a broadcast (read-only) row
     shortest_path(a, b, 1.0, cost=Cost(1.0, 3.0), start_gear=1)  # the optimizer's edges
-    from .rs.sampling import weighted_samples_kernel
-
-    weighted_samples_kernel(*map(float, a), *map(float, b), 1.0, 1.0, 3.0, 1, 0.1)  # checks
+    from .compiled.curve_check import CurveCheck
     from .planning.lazy_search import cheapest_chain
-    from .planning.optimize import tree_nodes
+    from .planning.optimize import Steering, tree_nodes
+
+    CurveCheck(world, 0.1).free(Steering(1.0, Cost(1.0, 3.0)), a, b, 1)  # the edges' checks
 
     tree_nodes(nodes, a, b, 1.0, np.inf)  # the wide round's choice: distances from a tuple
     cost = np.full((2, 2, 2), np.inf)

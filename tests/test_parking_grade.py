@@ -14,6 +14,7 @@ from rs_ompl.planning.optimize import (
     OPTIMIZE_SHARE,
     EdgeCheck,
     OptimizeSettings,
+    SampledCheck,
     Steering,
     chain_cost,
     optimize,
@@ -107,7 +108,7 @@ def _lazy_case(rng):
         cost[:, k, k] = np.inf
     collides = rng.uniform(size=cost.shape) < 0.5
     true_cost = np.where(collides, np.inf, cost)
-    h = np.zeros(n)
+    h = np.zeros((n, 2))
     state, checked, asked = SearchState.start(n, 0, h), np.zeros(cost.shape, bool), set()
     tables = cost.copy()
     while True:
@@ -159,7 +160,7 @@ def test_optimizer_never_costs_more_than_its_input(seed, weights):
         return np.abs(poses[:, 1]) <= wide
 
     before = chain_cost(paths, cost)
-    out = optimize(paths, Steering(1.0, cost), EdgeCheck(((any_invalid, 0.05),)), valid,
+    out = optimize(paths, Steering(1.0, cost), EdgeCheck((SampledCheck(any_invalid, 0.05),)), valid,
                    time.perf_counter() + 60.0, OptimizeSettings(max_rounds=3))
     assert out.cost_before == pytest.approx(before)
     assert chain_cost(out.paths, cost) <= before + 1e-9
@@ -397,7 +398,7 @@ def test_wide_round_takes_a_way_the_path_does_not_pass_near():
     assert not any(_block_world(p.sample(0.05)).any() for p in paths)
     under = np.array([(-5.0, -2.0, -0.5), (-4.0, -3.5, 0.0), (-2.0, -4.0, 0.0), (0.0, -4.0, 0.0),
                       (2.0, -4.0, 0.0), (4.0, -3.5, 0.0), (6.0, -2.0, 0.3)])
-    check = EdgeCheck(((lambda p: bool(_block_world(p).any()), 0.05),))
+    check = EdgeCheck((SampledCheck(lambda p: bool(_block_world(p).any()), 0.05),))
     runs = {}
     for name, extra in (("local", None), ("wide", under)):
         out = optimize(paths, Steering(1.0, cost), check, lambda p: ~_block_world(p),
@@ -465,7 +466,7 @@ def test_every_node_is_joined_to_the_goal_at_any_distance():
     cost = Cost(1.0, 3.0)
     way = [(0.0, 0.0, 0.0), (8.0, 10.0, 0.0), (22.0, 10.0, 0.0), (30.0, 0.0, 0.0)]
     paths = [shortest_path(a, b, 1.0) for a, b in itertools.pairwise(way)]
-    out = optimize(paths, Steering(1.0, cost), EdgeCheck(((lambda p: False, 0.05),)),
+    out = optimize(paths, Steering(1.0, cost), EdgeCheck((SampledCheck(lambda p: False, 0.05),)),
                    lambda p: np.ones(len(p), bool), time.perf_counter() + 120.0,
                    OptimizeSettings())
     assert chain_cost(paths, cost) > 35.0
@@ -494,3 +495,4 @@ def test_weighted_samples_are_the_weighted_paths_samples(start_gear):
         got = weighted_samples_kernel(*a, *b, 1.5, cost.reverse, cost.cusp, start_gear, 0.05)
         want = shortest_path(a, b, 1.5, cost=cost, start_gear=start_gear).sample(0.05)
         assert got.shape == want.shape and np.array_equal(got, want), k
+

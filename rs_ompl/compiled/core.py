@@ -19,7 +19,7 @@ import numpy as np
 
 from ..rs.cost import Cost
 from . import kernel as K
-from .footprint import Obstacles, fcl_table, grown_table
+from .footprint import Obstacles, answer_pending, fcl_table
 from .index import grid_of
 
 # Seconds of compiled work per chunk (the stop condition is read between chunks).
@@ -168,22 +168,9 @@ class RRTstarCore:
 
     def answer_pending(self) -> None:
         """FCL's answers for the poses the waiting iteration needs (stops at a collision)."""
-        table = self._table
         self.waits += 1
-        known = int(table.n[0])
-        if known + int(table.n[1]) > table.known.shape[0]:  # room for every answer
-            table = self._table = grown_table(table, 2 * (known + int(table.n[1])))
-        for pose in table.pending[:int(table.n[1])]:
-            hit = True if self.collides is None else bool(self.collides(pose))
-            self.fcl_calls += 1
-            if known < table.known.shape[0]:
-                table.known[known] = pose
-                table.hit[known] = hit
-                known += 1
-            if hit:
-                break
-        table.n[0] = known
-        table.n[1] = 0
+        self._table, calls = answer_pending(self._table, self.collides)
+        self.fcl_calls += calls
 
     def path(self, vertex: int | None = None) -> np.ndarray:
         """Poses ``(K, 3)`` from a start to ``vertex`` (default: the best goal vertex, else the

@@ -102,6 +102,27 @@ def fcl_table(known: int = KNOWN_CAP) -> FclTable:
                     np.zeros((PENDING_CAP, 3)), np.zeros(2, np.int64))
 
 
+def answer_pending(table: FclTable, collides) -> tuple[FclTable, int]:
+    """FCL's answers (``collides(pose) -> bool``; ``None``: every pose collides) for the poses
+    waiting in ``table`` (stops at a collision: one is enough to refuse the motion); the table
+    (grown when its room is short) and the number of FCL calls made."""
+    known = int(table.n[0])
+    if known + int(table.n[1]) > table.known.shape[0]:  # room for every answer
+        table = grown_table(table, 2 * (known + int(table.n[1])))
+    calls = 0
+    for pose in table.pending[:int(table.n[1])]:
+        hit = True if collides is None else bool(collides(pose))
+        calls += 1
+        table.known[known] = pose
+        table.hit[known] = hit
+        known += 1
+        if hit:
+            break
+    table.n[0] = known
+    table.n[1] = 0
+    return table, calls
+
+
 def grown_table(table: FclTable, known: int) -> FclTable:
     """``table`` with room for ``known`` answers (the answers and counts kept)."""
     bigger = fcl_table(known)
@@ -298,10 +319,19 @@ def motion_check(obs, a, b, radius, step, table, counter, work):
     sampled every ``step`` metres or less (the motion validator's rows, both ends included;
     see the module docstring); ``counter[0]`` counts the poses tested. ``PENDING``: no pose
     is invalid, but some wait for FCL (in ``table.pending``). ``work``: a :class:`Workspace`."""
-    steer, gear, seg, knots, last = work.steer, work.gear, work.seg, work.knots, work.last
-    count = curve_word(a[0], a[1], a[2], b[0], b[1], b[2], radius, steer, gear, seg)
+    count = curve_word(a[0], a[1], a[2], b[0], b[1], b[2], radius, work.steer, work.gear,
+                       work.seg)
     if count == 0:  # outside the solver's domain: no curve to drive
         return INVALID
+    return word_check(obs, a, b, radius, step, table, counter, work, count)
+
+
+@kjit
+def word_check(obs, a, b, radius, step, table, counter, work, count):
+    """:func:`motion_check` of the curve from ``a`` to ``b`` made of the first ``count``
+    segments of ``work.steer``, ``work.gear``, ``work.seg`` (metres) (e.g. the weighted
+    steering's word, :mod:`rs_ompl.compiled.curve_check`)."""
+    steer, gear, seg, knots, last = work.steer, work.gear, work.seg, work.knots, work.last
     last[0] = 0
     x, y, h = a[0], a[1], wrap_angle(a[2])
     for i in range(count):

@@ -141,7 +141,7 @@ def _optimized(curves: list, local: list, problem: Problem, run: Run, worlds: Wo
     t0 = time.perf_counter()
     extra = planner_poses(problem, planner)  # the wide round's nodes
     out, info = optimize_solution(curves, problem.cost or Cost(),
-                                  (worlds.planning.any_invalid, problem.step), run.stage,
+                                  worlds.planning, problem.step, run.stage,
                                   worlds.planning.poses_valid,
                                   t0 + OPTIMIZE_SHARE * float(time_limit), extra)
     stats.update(info)

@@ -10,10 +10,11 @@ edges checked are those into settled states, and one search per round finds the 
 whose edges are all free, where re-searching after every colliding edge (LazySP) spent most
 of the optimizer's time on searches (docs/reports/2026-12-17-parking-grade-10s.md).
 
-Tables (see :class:`rs_ompl.planning.optimize._Graph`): ``cost[g, i, j]`` the cost of edge
+Tables (see :class:`rs_ompl.planning.optimize.EdgeGraph`): ``cost[g, i, j]`` the cost of edge
 i -> j after arriving at i in gear index g (inf: no edge), ``last[g, i, j]`` the gear index it
-arrives at j in (-1: the gear stays), ``checked[g, i, j]`` whether its cost is final, ``h`` a
-consistent lower bound of the cost to the target.
+arrives at j in (-1: the gear stays), ``checked[g, i, j]`` whether its cost is final,
+``h[i, g]`` a consistent lower bound of the cost from node i, arrived at in gear index g, to
+the target.
 """
 
 from __future__ import annotations
@@ -45,6 +46,7 @@ class SearchState:
 
     @classmethod
     def start(cls, n: int, source: int, h: np.ndarray) -> SearchState:
+        """A search from ``source`` (reached in no gear) with heuristic ``h`` ``(N, 2)``."""
         cap = 4 * n * n + 4  # pushes: at most one per relaxation and per resumed state
         s = cls(np.full((n, 2), np.inf), np.zeros((n, 2), np.bool_),
                 np.full((n, 2, 2), -2, np.int64), np.empty(cap), np.empty(cap, np.int64),
@@ -52,7 +54,7 @@ class SearchState:
         for g in range(2):
             s.dist[source, g] = 0.0
             s.prev[source, g] = -1
-            s.ints[0] = heap_push(s.keys, s.vals, s.ints[0], h[source], 2 * source + g)
+            s.ints[0] = heap_push(s.keys, s.vals, s.ints[0], h[source, g], 2 * source + g)
         return s
 
 
@@ -87,7 +89,7 @@ def _relax(cost, last, h, dist, done, prev, keys, vals, n, i, g):
         if not done[j, tg] and base + c < dist[j, tg]:
             dist[j, tg] = base + c
             prev[j, tg, 0], prev[j, tg, 1] = i, g
-            n = heap_push(keys, vals, n, base + c + h[j], 2 * j + tg)
+            n = heap_push(keys, vals, n, base + c + h[j, tg], 2 * j + tg)
     return n
 
 
@@ -102,11 +104,11 @@ def search(cost, last, checked, h, target, dist, done, prev, keys, vals, ints):
         ints[1] = -1
         _reparent(cost, last, dist, done, prev, i, g)
         if dist[i, g] < math.inf:
-            n = heap_push(keys, vals, n, dist[i, g] + h[i], 2 * i + g)
+            n = heap_push(keys, vals, n, dist[i, g] + h[i, g], 2 * i + g)
     while n > 0:
         key, state, n = heap_pop(keys, vals, n)
         i, g = state // 2, state % 2
-        if done[i, g] or key != dist[i, g] + h[i]:
+        if done[i, g] or key != dist[i, g] + h[i, g]:
             continue  # settled already, or stale (a check can raise a state's cost)
         p, pg = prev[i, g, 0], prev[i, g, 1]
         if p >= 0 and not checked[pg, p, i]:
@@ -119,6 +121,13 @@ def search(cost, last, checked, h, target, dist, done, prev, keys, vals, ints):
         n = _relax(cost, last, h, dist, done, prev, keys, vals, n, i, g)
     ints[0] = n
     return NONE, -1
+
+
+def gear_heuristic(h) -> np.ndarray:
+    """A heuristic as the ``(N, 2)`` array the search reads: a per-node ``(N,)`` one holds for
+    both arrival gears."""
+    h = np.asarray(h, dtype=float)
+    return np.repeat(h[:, None], 2, axis=1) if h.ndim == 1 else np.ascontiguousarray(h)
 
 
 def chain_of(prev: np.ndarray, source: int, target: int, g: int) -> list[tuple[int, int]]:
@@ -137,9 +146,10 @@ def cheapest_chain(cost: np.ndarray, last: np.ndarray, source: int, target: int,
     ``target`` on dense tables, every edge taken as free: ``([(node, arrival gear index),
     ...], cost)``, the source's entry with the gear index its edge was priced for; ``([],
     inf)`` when unreachable. ``heuristic``: a consistent lower bound of the cost from each
-    node to ``target`` (A*; default none, Dijkstra)."""
+    node (``(N,)``) or each node and arrival gear index (``(N, 2)``) to ``target`` (A*;
+    default none, Dijkstra)."""
     n = cost.shape[1]
-    h = np.zeros(n) if heuristic is None else np.asarray(heuristic, float)
+    h = np.zeros((n, 2)) if heuristic is None else gear_heuristic(heuristic)
     s = SearchState.start(n, source, h)
     status, g = search(cost, last, np.ones(cost.shape, np.bool_), h, target, s.dist, s.done,
                        s.prev, s.keys, s.vals, s.ints)

@@ -76,12 +76,14 @@ class ManoeuvreTree:
 
 class MotionCheck:
     """A motion check for the stage: exact curves sampled every ``step`` metres of rear-axle
-    travel, checked by ``first_invalid`` / ``any_invalid`` (a padded world)."""
+    travel, checked by ``first_invalid`` / ``any_invalid`` (a padded world); ``world``: that
+    world, when there is one (for compiled checks of the same poses)."""
 
     def __init__(self, first_invalid: FirstInvalid, any_invalid: AnyInvalid, step: float,
-                 turning_radius: float):
+                 turning_radius: float, world=None):
         self.first_invalid = first_invalid
         self.any_invalid = any_invalid
+        self.world = world
         self.step = float(step)
         self.radius = float(turning_radius)
         self.checks = 0

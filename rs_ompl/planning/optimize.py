@@ -30,12 +30,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..compiled.curve_check import CurveCheck
 from ..rs.cost import Cost
 from ..rs.metrics import nonempty
 from ..rs.path import Path
-from ..rs.sampling import weighted_samples_kernel
-from ..rs.solver import distances, shortest_path
-from ..rs.word_summary import weighted_summaries
+from ..rs.solver import distances
+from .edges import EdgeCheck, SampledCheck, Steering
 from .lazy_search import DONE, NONE, SearchState, chain_of, search
 
 GEARS = (1, -1)  # gear index 0: arrived forward, 1: arrived backward
@@ -76,45 +76,8 @@ def chain_cost(paths: list[Path], cost: Cost) -> float:
     return cost.of(Path(paths[0].start, paths[-1].goal, paths[0].turning_radius, segments))
 
 
-@dataclass(frozen=True)
-class Steering:
-    """The curves the optimizer joins nodes with: the weighted steering function for turning
-    radius ``radius`` and ``cost``, from a start reached in a given gear (+1, -1)."""
-
-    radius: float
-    cost: Cost
-
-    def batch(self, starts: np.ndarray, goals: np.ndarray, start_gear: int):
-        """``(cost, first_gear, last_gear)`` arrays of the curves of row pairs."""
-        return weighted_summaries(starts, goals, self.radius, self.cost.reverse,
-                                  self.cost.cusp, start_gear)
-
-    def path(self, a, b, start_gear: int) -> Path:
-        return shortest_path(tuple(map(float, a)), tuple(map(float, b)), self.radius,
-                             cost=self.cost, start_gear=start_gear)
-
-    def samples(self, a, b, start_gear: int, step: float) -> np.ndarray:
-        """``path(a, b, start_gear).sample(step)``, row for row, in one compiled call."""
-        return weighted_samples_kernel(*map(float, a), *map(float, b), self.radius,
-                                       self.cost.reverse, self.cost.cusp, start_gear, step)
-
-
-@dataclass(frozen=True)
-class EdgeCheck:
-    """Collision check of a curve: free when, for any ``(any_invalid, step)`` of ``checks``,
-    its samples every ``step`` metres have no invalid pose (each check conservative for the
-    true footprint; e.g. the planner's and the tight-end stage's finer one)."""
-
-    checks: tuple
-
-    def free_curve(self, steering: Steering, a, b, start_gear: int) -> bool:
-        """Whether ``steering.path(a, b, start_gear)`` is free, without building the path."""
-        return any(not any_invalid(steering.samples(a, b, start_gear, step))
-                   for any_invalid, step in self.checks)
-
-
 @dataclass
-class _Graph:
+class EdgeGraph:
     """Dense edge tables over ``nodes`` (N, 3): ``cost[g]`` (N, N), the cost of edge i -> j
     after arriving at i in gear index g (junction cusp included; inf: no edge), ``last[g]``
     the gear index it arrives at j in (-1: an empty curve, the gear stays); ``paths[(i, j,
@@ -136,7 +99,10 @@ def _gear_index(gears) -> np.ndarray:
     return np.where(gears > 0, 0, np.where(gears < 0, 1, -1))
 
 
-def _build_graph(nodes: np.ndarray, steering: Steering, reach: float, target: int) -> _Graph:
+def build_graph(nodes: np.ndarray, steering: Steering, reach: float, target: int) -> EdgeGraph:
+    """The graph over ``nodes`` (N, 3): every pair at most ``reach`` metres apart joined (and
+    every node to ``target``, :data:`GOAL_SHOTS`) by the steering's curve for each arrival
+    gear, unchecked; the heuristic :func:`goal_heuristic`."""
     n = len(nodes)
     i, j = (k.ravel() for k in np.meshgrid(np.arange(n), np.arange(n), indexing="ij"))
     gap = np.hypot(nodes[i, 0] - nodes[j, 0], nodes[i, 1] - nodes[j, 1])
@@ -147,13 +113,31 @@ def _build_graph(nodes: np.ndarray, steering: Steering, reach: float, target: in
         c, _, end = steering.batch(nodes[i[near]], nodes[j[near]], gear)
         cost[g, i[near], j[near]] = np.where(np.isfinite(c), c, np.inf)
         last[g, i[near], j[near]] = _gear_index(end)
-    # the shortest length to the target (the last node) bounds every weighted cost from below,
-    # and is a metric: a consistent heuristic
-    heuristic = distances(nodes, nodes[target], steering.radius) * (1.0 - 1e-9)
-    return _Graph(nodes, cost, last, heuristic, np.zeros(cost.shape, np.bool_))
+    heuristic = goal_heuristic(nodes, target, steering)
+    return EdgeGraph(nodes, cost, last, heuristic, np.zeros(cost.shape, np.bool_))
 
 
-def _set_edge(graph: _Graph, i: int, j: int, g: int, path: Path, cost: Cost) -> None:
+def goal_heuristic(nodes: np.ndarray, target: int, steering: Steering) -> np.ndarray:
+    """``h[i, g]``: the weighted cost of the obstacle-free curve from node i, arrived at in
+    gear index g, to the target (metres of cost), a hair below (1e-9 relative, for rounding).
+
+    The weighted steering is optimal among all curves, so no chain from i in gear g costs less
+    (admissible), and ``h[i, g] <= cost of edge i -> j + h[j, arrival gear]`` (consistent): a
+    lower bound that knows the cusps a node's pose and gear force, where the shortest length
+    to the target (this heuristic's predecessor, used where the weighted one has no answer)
+    knows none."""
+    goal = np.broadcast_to(nodes[target], nodes.shape).copy()
+    length = distances(nodes, nodes[target], steering.radius)
+    h = np.empty((len(nodes), 2))
+    for g, gear in enumerate(GEARS):
+        c = steering.batch(nodes, goal, gear)[0]
+        h[:, g] = np.where(np.isfinite(c), c, length)
+    h *= 1.0 - 1e-9
+    h[target] = 0.0
+    return h
+
+
+def _set_edge(graph: EdgeGraph, i: int, j: int, g: int, path: Path, cost: Cost) -> None:
     """Edge i -> j after arriving in gear index ``g`` becomes ``path`` (known free)."""
     graph.cost[g, i, j] = cost.of(path, GEARS[g])
     gears = [s.gear for s in nonempty(path.segments)]
@@ -162,7 +146,7 @@ def _set_edge(graph: _Graph, i: int, j: int, g: int, path: Path, cost: Cost) -> 
     graph.checked[g, i, j] = True
 
 
-def _keep_edge(graph: _Graph, i: int, j: int, path: Path, cost: Cost) -> None:
+def _keep_edge(graph: EdgeGraph, i: int, j: int, path: Path, cost: Cost) -> None:
     """Edge i -> j of the input: ``path``, unless the steering's curve for an arrival gear is
     cheaper there (then ``path`` stands in for it if that one collides)."""
     for g, gear in enumerate(GEARS):
@@ -172,7 +156,7 @@ def _keep_edge(graph: _Graph, i: int, j: int, path: Path, cost: Cost) -> None:
             _set_edge(graph, i, j, g, path, cost)
 
 
-def _free_chain(graph: _Graph, source: int, target: int, steering: Steering,
+def _free_chain(graph: EdgeGraph, source: int, target: int, steering: Steering,
                 check: EdgeCheck, deadline: float, memo: dict):
     """The cheapest chain whose edges are all free, as curves; ``None`` at the deadline or
     when none is left. Edges are checked as the search settles the states they lead to
@@ -194,7 +178,7 @@ def _free_chain(graph: _Graph, source: int, target: int, steering: Steering,
     return None
 
 
-def _check_edge(graph: _Graph, i: int, j: int, g: int, steering: Steering, check: EdgeCheck,
+def _check_edge(graph: EdgeGraph, i: int, j: int, g: int, steering: Steering, check: EdgeCheck,
                 memo: dict) -> None:
     """Check edge i -> j after arriving in gear index ``g``: free, it keeps its curve;
     colliding, the input's stand-in curve if there is one, else no edge."""
@@ -244,7 +228,7 @@ def _round(best: list[Path], steering: Steering, check: EdgeCheck, valid, deadli
     """One round: the graph over nodes on and around ``best`` (and ``extra``), the input's
     own edges in it, and its cheapest free chain (``None`` at the deadline)."""
     nodes, vertex = _sample_nodes(best, settings, valid, rng, extra)
-    graph = _build_graph(nodes, steering, settings.reach_radii * steering.radius, vertex[-1])
+    graph = build_graph(nodes, steering, settings.reach_radii * steering.radius, vertex[-1])
     for k, path in enumerate(best):  # the input's own edges: known free
         _keep_edge(graph, vertex[k], vertex[k + 1], path, steering.cost)
     return _free_chain(graph, 0, vertex[-1], steering, check, deadline, memo)
@@ -340,16 +324,19 @@ def tree_nodes(extra: np.ndarray, start, goal, radius: float, bound: float,
     return extra[np.sort(np.concatenate([best, rest[pick]]))]
 
 
-def optimize_solution(curves: list[Path], cost: Cost, planning_check: tuple, stage,
+def optimize_solution(curves: list[Path], cost: Cost, planning_world, step: float, stage,
                       valid, deadline: float, extra=None) -> tuple[list[Path], dict]:
-    """:func:`optimize` on a solution's curves for :func:`rs_ompl.plan`: new edges are free by
-    the planner's check ``planning_check`` (``(any_invalid, step)``) or, when the tight-end
-    stage ran, by its finer one; ``extra``: more nodes (the planner's vertices, of which at
-    most :data:`TREE_NODES`, chosen by :func:`tree_nodes`); returns the curves and the optimizer's
-    statistics."""
-    checks = [planning_check]
+    """:func:`optimize` on a solution's curves for :func:`rs_ompl.plan`: new edges are free in
+    the planner's padded world ``planning_world`` sampled every ``step`` metres or, when the
+    tight-end stage ran, by its finer check (both compiled,
+    :class:`rs_ompl.compiled.curve_check.CurveCheck`); ``extra``: more nodes (the planner's
+    vertices, of which at most :data:`TREE_NODES`, chosen by :func:`tree_nodes`); returns the
+    curves and the optimizer's statistics."""
+    checks = [CurveCheck(planning_world, step)]
     if stage is not None and stage.checks is not None:
-        checks.append((stage.checks.move.any_invalid, stage.checks.move.step))
+        move = stage.checks.move
+        checks.append(CurveCheck(move.world, move.step) if move.world is not None
+                      else SampledCheck(move.any_invalid, move.step))
     steering = Steering(curves[0].turning_radius, cost)
     if extra is not None and len(extra):
         extra = tree_nodes(extra, curves[0].start, curves[-1].goal, steering.radius,

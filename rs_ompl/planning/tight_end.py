@@ -147,7 +147,7 @@ def run_scene_stage(scene: Scene, planning_world: World, ends, resolution: float
     fine = min(resolution, STAGE_RESOLUTION)
     stage_world = World(scene, padding=0.5 * fine)
     move = MotionCheck(stage_world.first_invalid, stage_world.any_invalid,
-                       path_step(scene.vehicle, fine), r)
+                       path_step(scene.vehicle, fine), r, stage_world)
     room = MotionCheck(planning_world.first_invalid, planning_world.any_invalid,
                        path_step(scene.vehicle, resolution), r)
     settings = StageSettings(reach=planner_params(scene)["range"],

@@ -1,0 +1,69 @@
+"""The gear-aware optimizer's edge checks and search heuristic (rs_ompl.planning.optimize):
+the compiled curve check against the padded world on the curve's samples, and the goal
+heuristic against the weighted costs it bounds."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from rs_ompl.compiled.curve_check import CurveCheck
+from rs_ompl.planning.optimize import Steering
+from rs_ompl.rs.cost import Cost
+from rs_ompl.world.bundled import resolve_scene
+from rs_ompl.world.collision import World
+from rs_ompl.world.scene import load_any
+
+
+@pytest.mark.parametrize("name", ["three-point-turn", "garage-entrance"])
+def test_compiled_curve_check_equals_the_world_on_the_samples(name):
+    """The optimizer's compiled check (FCL answering what the separating-axis test leaves
+    open) gives the padded world's answer on the weighted curve's samples, for several
+    costs and arrival gears, short and long curves between valid poses."""
+    scene = load_any(resolve_scene(name))
+    world = World(scene, padding=0.05)
+    check = CurveCheck(world, 0.05)
+    rng = np.random.default_rng(11)
+    xmin, xmax, ymin, ymax = scene.bounds
+    poses = np.column_stack([rng.uniform(xmin, xmax, 3000), rng.uniform(ymin, ymax, 3000),
+                             rng.uniform(-math.pi, math.pi, 3000)])
+    poses = poses[world.poses_valid(poses)][:200]
+    r = scene.vehicle.turning_radius
+    answers = []
+    for k, (a, b) in enumerate(zip(poses[::2], poses[1::2], strict=True)):
+        b = a + 0.3 * (b - a) if k % 2 else b
+        b[2] = math.remainder(b[2], 2 * math.pi)
+        steering = Steering(r, (Cost(1.0, 3.0), Cost(2.0, 0.0), Cost(1.0, 0.0))[k % 3])
+        gear = (1, -1, 0)[k % 3 - 1]
+        want = not world.any_invalid(steering.samples(a, b, gear, 0.05))
+        assert check.free(steering, a, b, gear) == want
+        answers.append(want)
+    assert 5 < sum(answers) < len(answers) - 5
+    if name == "garage-entrance":  # its mesh pillars: poses near them go to FCL
+        assert check.fcl_calls > 0
+
+
+@pytest.mark.parametrize("cost", [Cost(1.0, 3.0), Cost(2.0, 5.0)])
+def test_goal_heuristic_is_consistent_and_knows_cusps(cost):
+    """``h[i, g] <= cost of edge i -> j after gear g + h[j, arrival gear]`` on every edge of a
+    graph over noisy poses (so A* with it finds the cheapest chain), 0 at the target; and
+    above the length bound it replaced where a gear change is forced."""
+    from rs_ompl.planning.optimize import GEARS, build_graph  # noqa: PLC0415
+    from rs_ompl.rs.solver import distances  # noqa: PLC0415
+
+    rng = np.random.default_rng(4)
+    nodes = np.column_stack([rng.uniform(-6, 6, (60, 2)) + 1e4, rng.uniform(-3.2, 3.2, 60)])
+    nodes[30:40] = nodes[20:30] + rng.normal(0, 1e-7, (10, 3))  # near-duplicates
+    steering = Steering(1.5, cost)
+    graph = build_graph(nodes, steering, 6.0, len(nodes) - 1)
+    h, c = graph.heuristic, graph.cost
+    assert np.all(h[-1] == 0.0)
+    for g in range(len(GEARS)):
+        i, j = np.nonzero(np.isfinite(c[g]))
+        arrive = np.where(graph.last[g, i, j] < 0, g, graph.last[g, i, j])
+        assert np.all(h[i, g] <= c[g, i, j] + h[j, arrive])
+    length = distances(nodes, nodes[-1], 1.5)
+    assert np.all(h <= np.maximum(c[:, :, -1].T, 0.0) + 1e-9)
+    assert np.count_nonzero(h[:-1] > length[:-1, None] + 1.0) > 10
