@@ -67,3 +67,28 @@ def test_goal_heuristic_is_consistent_and_knows_cusps(cost):
     length = distances(nodes, nodes[-1], 1.5)
     assert np.all(h <= np.maximum(c[:, :, -1].T, 0.0) + 1e-9)
     assert np.count_nonzero(h[:-1] > length[:-1, None] + 1.0) > 10
+
+
+def test_compiled_curve_check_asks_fcl_where_the_footprint_test_cannot_decide():
+    """A pose touching only the STL pillar of garage-entrance: the separating-axis test
+    leaves it open (a mesh), FCL finds the collision, and the curve through it is not free;
+    a curve beyond the solver's reach is not free either (no curve to drive)."""
+    from rs_ompl.compiled.footprint import UNSURE, fast_flag  # noqa: PLC0415
+
+    scene = load_any(resolve_scene("garage-entrance"))
+    world = World(scene, padding=0.05)
+    check = CurveCheck(world, 0.05)
+    xmin, xmax, ymin, ymax = world.prefilter_arrays[-1][0]  # the pillar's box
+    rng = np.random.default_rng(2)
+    poses = np.column_stack([rng.uniform(xmin - 2, xmax + 2, 4000),
+                             rng.uniform(ymin - 2, ymax + 2, 4000),
+                             rng.uniform(-math.pi, math.pi, 4000)])
+    open_hits = [p for p in poses if fast_flag(check.obstacles, *p) == UNSURE
+                 and not world.poses_valid(p[None])[0] and world.in_bounds(p[None])[0]]
+    assert open_hits
+    steering = Steering(scene.vehicle.turning_radius, Cost(1.0, 3.0))
+    for p in open_hits[:5]:
+        assert not check.free(steering, p, p, 1)
+    assert check.fcl_calls > 0
+    far = np.array([1e11, 0.0, 0.0])
+    assert not check.free(steering, np.zeros(3), far, 1)

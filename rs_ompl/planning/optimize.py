@@ -124,17 +124,10 @@ def goal_heuristic(nodes: np.ndarray, target: int, steering: Steering) -> np.nda
     The weighted steering is optimal among all curves, so no chain from i in gear g costs less
     (admissible), and ``h[i, g] <= cost of edge i -> j + h[j, arrival gear]`` (consistent): a
     lower bound that knows the cusps a node's pose and gear force, where the shortest length
-    to the target (this heuristic's predecessor, used where the weighted one has no answer)
-    knows none."""
+    to the target (this heuristic's predecessor) knows none."""
     goal = np.broadcast_to(nodes[target], nodes.shape).copy()
-    length = distances(nodes, nodes[target], steering.radius)
-    h = np.empty((len(nodes), 2))
-    for g, gear in enumerate(GEARS):
-        c = steering.batch(nodes, goal, gear)[0]
-        h[:, g] = np.where(np.isfinite(c), c, length)
-    h *= 1.0 - 1e-9
-    h[target] = 0.0
-    return h
+    h = np.column_stack([steering.batch(nodes, goal, gear)[0] for gear in GEARS])
+    return h * (1.0 - 1e-9)
 
 
 def _set_edge(graph: EdgeGraph, i: int, j: int, g: int, path: Path, cost: Cost) -> None:
