@@ -35,6 +35,7 @@ from .result import (
     solved_result,
 )
 from .run import SIMPLIFY_SHARE, Run, solve
+from .tight_end import fine_check
 
 
 def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = "geometric",
@@ -127,13 +128,20 @@ def _outcome(scene: Scene, planner: str, problem: Problem, run: Run, worlds: Wor
         return replace(empty, reason=f"re-check failed: {problem_found}")
     curves = [e for e, _ in edges]
     if optimize:
-        curves, local = _optimized(curves, local, problem, run, worlds, stats, time_limit,
+        curves, local = _optimized(scene, curves, local, problem, run, worlds, stats, time_limit,
                                    planner)
     return solved_result(scene, planner, problem, run, local, curves, stats, trees,
                          worlds.true)
 
 
-def _optimized(curves: list, local: list, problem: Problem, run: Run, worlds: Worlds,
+def _fine(run: Run, scene: Scene, stats: dict):
+    """The finer check of the optimizer's edges: the tight-end stage's, or one like it."""
+    if run.stage is not None and run.stage.checks is not None:
+        return run.stage.checks.move
+    return fine_check(scene, stats["resolution_m"])
+
+
+def _optimized(scene: Scene, curves: list, local: list, problem: Problem, run: Run, worlds: Worlds,
                stats: dict, time_limit: float, planner: str) -> tuple[list, list]:
     """The solution after the gear-aware optimizer, re-checked on the true footprint (the
     input kept if that fails, which the optimizer's conservative checks should never let
@@ -141,7 +149,7 @@ def _optimized(curves: list, local: list, problem: Problem, run: Run, worlds: Wo
     t0 = time.perf_counter()
     extra = planner_poses(problem, planner)  # the wide round's nodes
     out, info = optimize_solution(curves, problem.cost or Cost(),
-                                  worlds.planning, problem.step, run.stage,
+                                  worlds.planning, problem.step, _fine(run, scene, stats),
                                   worlds.planning.poses_valid,
                                   t0 + OPTIMIZE_SHARE * float(time_limit), extra)
     stats.update(info)

@@ -26,7 +26,7 @@ import itertools
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -44,6 +44,10 @@ GEARS = (1, -1)  # gear index 0: arrived forward, 1: arrived backward
 # (benchmarks/results/optimizer_goal_shots.json) it took TPCAP Case 10 seed 1 from 3 cusps
 # (58.4 m of cost) to 0 (27.9 m) and changed no other result.
 GOAL_SHOTS = True
+# Escape rounds (after the local and wide ones, while time is left): perturbations this many
+# times wider than the local rounds', until this many in a row gain nothing.
+ESCAPE_SCALE = 3.0
+ESCAPES = 3
 
 
 @dataclass(frozen=True)
@@ -240,6 +244,42 @@ class OptimizeResult:
     seconds: float
 
 
+@dataclass
+class _Search:
+    """What the optimizer's rounds share: the problem, the best chain so far, rounds run and
+    the checked edges' memo."""
+
+    steering: Steering
+    check: EdgeCheck
+    valid: Callable[[np.ndarray], np.ndarray]
+    deadline: float
+    rng: np.random.Generator
+    best: list
+    best_cost: float
+    rounds: int = 0
+    memo: dict = field(default_factory=dict)
+
+    def improve(self, settings: OptimizeSettings, rounds: int, extra=None) -> float:
+        """Up to ``rounds`` rounds with ``settings`` (and ``extra`` nodes) while each gains at
+        least ``min_gain``; the cost gained."""
+        total = 0.0
+        for _ in range(rounds):
+            if not self.best or time.perf_counter() >= self.deadline:
+                break
+            self.rounds += 1
+            found = _round(self.best, self.steering, self.check, self.valid, self.deadline,
+                           settings, self.rng, self.memo, extra)
+            if found is None:
+                break
+            gained = self.best_cost - chain_cost(found, self.steering.cost)
+            if gained > 0.0:
+                self.best, self.best_cost = found, self.best_cost - gained
+                total += gained
+            if gained < settings.min_gain:
+                break
+        return total
+
+
 def optimize(paths: list[Path], steering: Steering, check: EdgeCheck,
              valid: Callable[[np.ndarray], np.ndarray], deadline: float,
              settings: OptimizeSettings | None = None, extra=None) -> OptimizeResult:
@@ -249,36 +289,30 @@ def optimize(paths: list[Path], steering: Steering, check: EdgeCheck,
     ``valid(poses)``: per-pose validity of an ``(N, 3)`` array (for perturbed nodes);
     ``deadline``: a ``time.perf_counter()`` value; ``extra``: more nodes ``(K, 3)``, valid
     poses (the planner's tree vertices), used in one wide round once the local rounds (nodes
-    on and around the path) stop gaining. Returns curves from the same
-    start to the same goal whose weighted cost (:func:`chain_cost`) is at most the input's."""
+    on and around the path) stop gaining. Then, while time is left, escape rounds (the
+    perturbations :data:`ESCAPE_SCALE` times wider, ``extra`` too) until :data:`ESCAPES` in a
+    row gain nothing, each gain followed by local rounds. Returns curves from the same start
+    to the same goal whose weighted cost (:func:`chain_cost`) is at most the input's."""
     settings = settings or OptimizeSettings()
     t0 = time.perf_counter()
-    rng = np.random.default_rng(settings.seed)
-    best = list(paths)
-    before = best_cost = chain_cost(best, steering.cost)
-    rounds, memo, gained = 0, {}, 0.0
-    # local rounds (nodes on and around the path) while they gain, at most max_rounds; then
-    # one wide round with ``extra`` too, and if that gained, local rounds around its path
-    phases = (False, True, False) if extra is not None and len(extra) else (False,)
-    for k, wide in enumerate(phases):
-        if k == 2 and gained < settings.min_gain:
-            break  # the wide round gained nothing: the local rounds would repeat themselves
-        gained = 0.0
-        for _ in range(1 if wide else settings.max_rounds):
-            if not best or time.perf_counter() >= deadline:
-                break
-            rounds += 1
-            found = _round(best, steering, check, valid, deadline, settings, rng, memo,
-                           extra if wide else None)
-            if found is None:
-                break
-            cost = chain_cost(found, steering.cost)
-            gained = best_cost - cost
-            if gained > 0.0:
-                best, best_cost = found, cost
-            if gained < settings.min_gain:
-                break
-    return OptimizeResult(best, before, best_cost, rounds, len(memo), time.perf_counter() - t0)
+    before = chain_cost(list(paths), steering.cost)
+    run = _Search(steering, check, valid, deadline, np.random.default_rng(settings.seed),
+                  list(paths), before)
+    min_gain = settings.min_gain
+    run.improve(settings, settings.max_rounds)  # nodes on and around the path
+    if extra is not None and len(extra) and run.improve(settings, 1, extra) >= min_gain:
+        run.improve(settings, settings.max_rounds)  # around the wide round's new path
+    wider = replace(settings, sigma_xy=ESCAPE_SCALE * settings.sigma_xy,
+                    sigma_yaw=ESCAPE_SCALE * settings.sigma_yaw)
+    misses = 0
+    while misses < ESCAPES and run.best and time.perf_counter() < deadline:
+        if run.improve(wider, 1, extra) >= min_gain:
+            run.improve(settings, settings.max_rounds)
+            misses = 0
+        else:
+            misses += 1
+    return OptimizeResult(run.best, before, run.best_cost, run.rounds, len(run.memo),
+                          time.perf_counter() - t0)
 
 
 # The optimizer after planning may use at most this share of plan()'s time limit (it counts in
@@ -317,19 +351,19 @@ def tree_nodes(extra: np.ndarray, start, goal, radius: float, bound: float,
     return extra[np.sort(np.concatenate([best, rest[pick]]))]
 
 
-def optimize_solution(curves: list[Path], cost: Cost, planning_world, step: float, stage,
+def optimize_solution(curves: list[Path], cost: Cost, planning_world, step: float, fine,
                       valid, deadline: float, extra=None) -> tuple[list[Path], dict]:
     """:func:`optimize` on a solution's curves for :func:`rs_ompl.plan`: new edges are free in
-    the planner's padded world ``planning_world`` sampled every ``step`` metres or, when the
-    tight-end stage ran, by its finer check (both compiled,
-    :class:`rs_ompl.compiled.curve_check.CurveCheck`); ``extra``: more nodes (the planner's
-    vertices, of which at most :data:`TREE_NODES`, chosen by :func:`tree_nodes`); returns the
-    curves and the optimizer's statistics."""
+    the planner's padded world ``planning_world`` sampled every ``step`` metres or by the
+    finer check ``fine`` (the tight-end stage's :class:`~rs_ompl.planning.manoeuvres.
+    MotionCheck`, :func:`rs_ompl.planning.tight_end.fine_check`; ``None``: none), both
+    compiled (:class:`rs_ompl.compiled.curve_check.CurveCheck`) where they have a world;
+    ``extra``: more nodes (the planner's vertices, of which at most :data:`TREE_NODES`,
+    chosen by :func:`tree_nodes`); returns the curves and the optimizer's statistics."""
     checks = [CurveCheck(planning_world, step)]
-    if stage is not None and stage.checks is not None:
-        move = stage.checks.move
-        checks.append(CurveCheck(move.world, move.step) if move.world is not None
-                      else SampledCheck(move.any_invalid, move.step))
+    if fine is not None:
+        checks.append(CurveCheck(fine.world, fine.step) if fine.world is not None
+                      else SampledCheck(fine.any_invalid, fine.step))
     steering = Steering(curves[0].turning_radius, cost)
     if extra is not None and len(extra):
         extra = tree_nodes(extra, curves[0].start, curves[-1].goal, steering.radius,

@@ -138,16 +138,23 @@ def run_stage(start, goal, checks: Checks, settings: StageSettings,
     return Stage(a, b, shot, time.perf_counter() - t0, checks)
 
 
+def fine_check(scene: Scene, resolution: float) -> MotionCheck:
+    """The stage's motion check: curves sampled and checked at :data:`STAGE_RESOLUTION` (or
+    the planner's ``resolution``, metres, if finer) in a world padded by half of it (the
+    gear-aware optimizer's finer check too, whether the stage ran or not)."""
+    fine = min(resolution, STAGE_RESOLUTION)
+    world = World(scene, padding=0.5 * fine)
+    return MotionCheck(world.first_invalid, world.any_invalid, path_step(scene.vehicle, fine),
+                       scene.vehicle.turning_radius, world)
+
+
 def run_scene_stage(scene: Scene, planning_world: World, ends, resolution: float,
                time_limit: float, cancelled=None, grow_start: bool = True) -> Stage:
     """The tight-end stage for the planner's start end ``ends[0]`` (only if ``grow_start``)
     and goal end ``ends[1]``: manoeuvres checked at :data:`STAGE_RESOLUTION` (or the
     planner's, if finer) or by the planner's own check, the room test with the planner's."""
     r = scene.vehicle.turning_radius
-    fine = min(resolution, STAGE_RESOLUTION)
-    stage_world = World(scene, padding=0.5 * fine)
-    move = MotionCheck(stage_world.first_invalid, stage_world.any_invalid,
-                       path_step(scene.vehicle, fine), r, stage_world)
+    move = fine_check(scene, resolution)
     room = MotionCheck(planning_world.first_invalid, planning_world.any_invalid,
                        path_step(scene.vehicle, resolution), r)
     settings = StageSettings(reach=planner_params(scene)["range"],
