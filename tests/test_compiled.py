@@ -5,7 +5,6 @@ the independent footprint check, determinism, limits, and OMPL's SimpleSetup."""
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -237,15 +236,24 @@ def _simple_setup(name="parallel-parking", step=0.0436):
     return ss, planner, ob
 
 
-def test_planner_in_simple_setup_solves_and_stops_at_its_time_limit():
+def test_planner_in_simple_setup_solves_and_stops_on_its_condition():
     """An ob.Planner subclass: SimpleSetup solves with it, its progress properties and
-    planner data are OMPL's; a time limit ends it within a generous margin."""
+    planner data are OMPL's; it reads its termination condition between compiled chunks and
+    returns as soon as it holds (however fast the machine: the condition counts its calls,
+    not seconds)."""
     ss, planner, ob = _simple_setup()
-    t0 = time.perf_counter()
-    status = ss.solve(1.0)
-    elapsed = time.perf_counter() - t0
+    calls, flipped = [], []
+
+    def stop() -> bool:
+        calls.append(planner.iterations)
+        if not flipped and len(calls) > 20 and planner.core.solved:
+            flipped.append(len(calls))
+        return bool(flipped) or len(calls) > 200000
+
+    status = ss.solve(ob.PlannerTerminationCondition(ob.PlannerTerminationConditionFn(stop)))
     assert ss.haveExactSolutionPath(), status
-    assert elapsed < 1.0 + 0.5  # chunks of ~10 ms: generous for a loaded machine
+    assert flipped and len(calls) - flipped[0] <= 2  # no chunk after the condition held
+    assert len(set(calls)) > 10  # read between chunks, not only before and after
     props = planner.getPlannerProgressProperties()
     assert int(props["iterations INTEGER"]()) == planner.iterations > 0
     assert float(props["best cost REAL"]()) == pytest.approx(ss.getSolutionPath().length())
