@@ -99,10 +99,9 @@ def _exercise() -> None:
     pair = np.array([a]), np.array([b])
     weighted_summaries(*pair, 1.0, 1.0, 3.0, 1)  # the optimizer's weighted batch
     shortest_word_cost(a, b, 1.0, 1.0, 3.0)  # the objective's price of a shortest word
-    from . import Cost, distances
+    from . import Cost
 
     nodes = np.array([a, b, a])
-    distances(nodes, nodes[1], 1.0)  # the optimizer's heuristic: a broadcast (read-only) row
     shortest_path(a, b, 1.0, cost=Cost(1.0, 3.0), start_gear=1)  # the optimizer's edges
     from .compiled.curve_check import CurveCheck
     from .planning.lazy_search import cheapest_chain
@@ -111,6 +110,10 @@ def _exercise() -> None:
     CurveCheck(world, 0.1).free(Steering(1.0, Cost(1.0, 3.0)), a, b, 1)  # the edges' checks
 
     tree_nodes(nodes, a, b, 1.0, np.inf)  # the wide round's choice: distances from a tuple
+    from .rs.solver import PARALLEL_MIN_PAIRS
+
+    tree = np.zeros((PARALLEL_MIN_PAIRS, 3))  # a big tree: the threaded batches
+    tree_nodes(tree, a, b, 1.0, np.inf)
     cost = np.full((2, 2, 2), np.inf)
     cost[:, 0, 1] = 1.0
     cheapest_chain(cost, np.full((2, 2, 2), -1, np.int64), 0, 1)  # the optimizer's A*

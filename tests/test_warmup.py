@@ -44,6 +44,10 @@ r2 = plan("scenes/three-point-turn.json", "rrtstar", 120.0, "ompl-batched",
 r3 = plan("scenes/parallel-parking.json", "rrtstar", 120.0, seed=1, max_iterations=300)
 assert "tight_end_time" in r1.stats, r1.stats  # the stage ran
 assert r3.stats.get("optimizer_checks", 0) > 0, r3.stats  # the optimizer checked edges
+import numpy as np
+from rs_ompl.planning.optimize import tree_nodes
+tree = np.random.default_rng(0).uniform(-5, 5, (1500, 3))  # a big tree: threaded batches
+tree_nodes(tree, (0.0, 0.0, 0.0), (3.0, 1.0, 0.5), 1.0, 40.0)
 new = sorted(d.py_func.__qualname__ for k, (d, n) in overloads().items()
              if n > before.get(k, (None, 0))[1])
 print("NEW:", new)
