@@ -22,7 +22,11 @@ bin) from where it is at its voxel's centre, so the footprint there grown by ``d
 superset of the pose's footprint and the one shrunk by ``delta`` a subset. A voxel whose
 grown footprint is ``FREE``, or whose shrunk footprint is ``HIT`` or has a corner ``delta``
 outside the bounds, settles every pose in it; each voxel is settled on its first visit and
-remembered (``voxels``: 0 not visited, ``MIXED`` or the flag).
+remembered (``voxels``: 0 not visited, ``VOXEL_FREE``, ``OUTSIDE``, ``HIT`` or ``MIXED``; a
+free voxel has its own code, as ``FREE`` is 0). :func:`motion_check` reads a settled voxel
+itself, without a call per pose (each call of a compiled function taking :class:`Obstacles`
+costs an atomic reference-count increment and decrement per array of it: measured, most of
+a pose's cost).
 
 :func:`motion_check` tests the very poses
 :class:`rs_ompl.ompl_plugin.motion_validator.ReedsSheppMotionValidator` tests (the rows of
@@ -57,6 +61,8 @@ CELL = 0.15
 MAX_CELLS = 1 << 20
 HEADING_BINS = 128
 MAX_VOXELS = 1 << 25
+# voxel codes besides 0 (not visited), OUTSIDE and HIT: free, and mixed (each pose tested)
+VOXEL_FREE = 4
 MIXED = 5
 # Room for FCL's answers within one iteration (grown when full), and most poses per pause.
 KNOWN_CAP = 4096
@@ -216,25 +222,35 @@ def _flag(obs, x, y, yaw, grow, margin, hit_margin):
 
 
 @kjit
+def voxel_index(x, y, yaw, x0, y0, inv, nx, ny, bins):
+    """The voxel of a pose (yaw in ``(-pi, pi]``) on a grid at ``(x0, y0)`` of ``1 / inv``
+    metre cells, ``nx`` by ``ny``, ``bins`` headings; -1 outside the grid."""
+    fi, fk = (x - x0) * inv, (y - y0) * inv
+    if not (0.0 <= fi < nx and 0.0 <= fk < ny):
+        return -1
+    h = min(int((yaw + math.pi) / (2.0 * math.pi / bins)), bins - 1)
+    return (int(fk) * nx + int(fi)) * bins + h
+
+
+@kjit
 def fast_flag(obs, x, y, yaw):
     """:func:`pose_flag` through the pose's voxel: its settled flag when it has one (see the
     module docstring), else the pose's own test."""
     g = obs.grid
-    fi, fk = (x - g[GX]) * g[GINV], (y - g[GY]) * g[GINV]
     nx, ny, bins = int(g[GNX]), int(g[GNY]), int(g[GBINS])
-    if not (0.0 <= fi < nx and 0.0 <= fk < ny):
+    v = voxel_index(x, y, yaw, g[GX], g[GY], g[GINV], nx, ny, bins)
+    if v < 0:
         return pose_flag(obs, x, y, yaw, CLEAR_MARGIN, HIT_MARGIN)
-    i, k = int(fi), int(fk)
-    width = 2.0 * math.pi / bins
-    h = min(int((yaw + math.pi) / width), bins - 1)  # yaw in (-pi, pi]
-    v = (k * nx + i) * bins + h
     flag = obs.voxels[v]
     if flag == 0:
-        cell = 1.0 / g[GINV]
+        cell, width = 1.0 / g[GINV], 2.0 * math.pi / bins
+        h, i, k = v % bins, (v // bins) % nx, v // (bins * nx)
         flag = _flag(obs, g[GX] + (i + 0.5) * cell, g[GY] + (k + 0.5) * cell,
                      -math.pi + (h + 0.5) * width, g[GDELTA], CLEAR_MARGIN, HIT_MARGIN)
-        flag = MIXED if flag == UNSURE else flag
+        flag = MIXED if flag == UNSURE else VOXEL_FREE if flag == FREE else flag
         obs.voxels[v] = flag
+    if flag == VOXEL_FREE:
+        return FREE
     if flag != MIXED:
         return flag
     return pose_flag(obs, x, y, yaw, CLEAR_MARGIN, HIT_MARGIN)
@@ -309,6 +325,8 @@ def motion_check(obs, a, b, radius, step, table, counter, work):
         last[i + 1] = last[i] + segment_rows(seg[i], step)
         x, y, h = advance_jit(x, y, h, steer[i], gear[i], seg[i], radius)
     rows = last[count] + 1
+    g, voxels = obs.grid, obs.voxels
+    x0, y0, inv, nx, ny, bins = g[GX], g[GY], g[GINV], int(g[GNX]), int(g[GNY]), int(g[GBINS])
     waiting = False
     stride = 16
     while stride >= 1:
@@ -326,7 +344,12 @@ def motion_check(obs, a, b, radius, step, table, counter, work):
                 px, py, ph = advance_jit(knots[i, 0], knots[i, 1], knots[i, 2], steer[i],
                                          gear[i], row_offset(seg[i], n, r - last[i]), radius)
                 ph = wrap_angle(ph)
-            ok = row_check(obs, px, py, ph, table)
+            v = voxel_index(px, py, ph, x0, y0, inv, nx, ny, bins)
+            code = voxels[v] if v >= 0 else 0  # a settled voxel, read here (no call)
+            if code == VOXEL_FREE:
+                continue
+            ok = INVALID if code == OUTSIDE or code == HIT else row_check(obs, px, py, ph,
+                                                                          table)
             if ok == INVALID:
                 return INVALID
             waiting = waiting or ok == PENDING

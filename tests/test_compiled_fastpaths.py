@@ -1,0 +1,141 @@
+"""The compiled planner's shortcuts that must not change what it computes: settled voxels
+(free ones remembered, read by the motion check itself), checked against the world's own
+test on the motion validator's samples, cold and warm."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from rs_ompl.compiled.footprint import (
+    FREE,
+    GBINS,
+    GINV,
+    GNX,
+    GNY,
+    GX,
+    GY,
+    HIT,
+    INVALID,
+    MIXED,
+    OUTSIDE,
+    PENDING,
+    VALID,
+    VOXEL_FREE,
+    fast_flag,
+    fcl_table,
+    motion_check,
+    obstacles,
+    voxel_index,
+    workspace,
+)
+from rs_ompl.rs.sampling import curve_samples
+from rs_ompl.world.bundled import resolve_scene
+from rs_ompl.world.collision import World
+from rs_ompl.world.scene import load_any
+
+R = 3.0
+
+
+def _scene_world(name, padding=0.05):
+    scene = load_any(resolve_scene(name))
+    world = World(scene, padding=padding)
+    return scene, world, obstacles(*world.prefilter_arrays)
+
+
+def _voxel(obs, pose):
+    g = obs.grid
+    return voxel_index(pose[0], pose[1], pose[2], g[GX], g[GY], g[GINV], int(g[GNX]),
+                       int(g[GNY]), int(g[GBINS]))
+
+
+def _random_poses(scene, n, seed):
+    rng = np.random.default_rng(seed)
+    xmin, xmax, ymin, ymax = scene.bounds
+    return np.column_stack([rng.uniform(xmin, xmax, n), rng.uniform(ymin, ymax, n),
+                            rng.uniform(-math.pi, math.pi, n)])
+
+
+def test_free_voxels_are_remembered():
+    """A voxel found free keeps its own code (FREE is 0, the code of a voxel not visited),
+    and answers FREE from then on (poses of mixed voxels are tested one by one)."""
+    scene, world, obs = _scene_world("parallel-parking")
+    free = [p for p in _random_poses(scene, 400, 1) if fast_flag(obs, *p) == FREE
+            and obs.voxels[_voxel(obs, p)] != MIXED]
+    assert len(free) > 20
+    for p in free:
+        assert obs.voxels[_voxel(obs, p)] == VOXEL_FREE
+        assert fast_flag(obs, *p) == FREE
+
+
+def test_voxel_index_matches_the_grid():
+    """The voxel of a pose: its cell and heading bin; -1 outside the grid."""
+    _, _, obs = _scene_world("parallel-parking")
+    g = obs.grid
+    nx, bins = int(g[GNX]), int(g[GBINS])
+    x, y = g[GX] + 2.5 / g[GINV], g[GY] + 3.5 / g[GINV]
+    assert _voxel(obs, (x, y, -math.pi + 1e-9)) == (3 * nx + 2) * bins
+    assert _voxel(obs, (x, y, math.pi)) == (3 * nx + 2) * bins + bins - 1
+    assert _voxel(obs, (g[GX] - 1e-6, y, 0.0)) == -1
+    assert _voxel(obs, (x, g[GY] + int(g[GNY]) / g[GINV] + 1e-6, 0.0)) == -1
+
+
+def _fcl_check(obs, world, a, b, step):
+    """The compiled motion check with FCL answering its pending poses."""
+    table, work = fcl_table(), workspace()
+    counter = np.zeros(1, np.int64)
+    while True:
+        table.n[1] = 0
+        ok = motion_check(obs, a, b, R, step, table, counter, work)
+        if ok != PENDING:
+            return ok
+        for pose in table.pending[:table.n[1]].copy():
+            k = table.n[0]
+            table.known[k] = pose
+            table.hit[k] = world.collides(pose)
+            table.n[0] = k + 1
+
+
+@pytest.mark.parametrize("name", ["garage-pillars", "garage-entrance"])
+def test_motion_checks_on_settled_voxels_equal_the_world(name):
+    """Motions checked twice (voxels cold, then settled by the first pass: the check reads
+    them itself) give the world's answer on the motion validator's samples both times; the
+    second pass meets settled free, hit and outside voxels."""
+    scene, world, obs = _scene_world(name)
+    rng = np.random.default_rng(11)
+    poses = _random_poses(scene, 6000, 11)
+    poses = poses[world.poses_valid(poses)][:400]
+    step, pairs, want = 0.05, [], []
+    for a, b in zip(poses[::2], poses[1::2], strict=True):
+        b = a + rng.uniform(0.05, 0.5) * (b - a)
+        b[2] = math.remainder(b[2], 2 * math.pi)
+        pairs.append((a, b))
+        want.append(VALID if not world.any_invalid(curve_samples(a, b, R, step)) else INVALID)
+    for _ in range(2):
+        assert [_fcl_check(obs, world, a, b, step) for a, b in pairs] == want
+    assert 10 < want.count(VALID) < len(want) - 10
+    codes = set(np.unique(obs.voxels).tolist())
+    assert {VOXEL_FREE, HIT} <= codes
+
+
+@pytest.mark.parametrize("code", [HIT, OUTSIDE])
+def test_a_motion_within_settled_invalid_voxels_is_invalid(code):
+    """Short motions whose every pose lies in one voxel settled HIT (deep in an obstacle) or
+    OUTSIDE: invalid, read from the voxel (the motions of the planner never lie wholly in
+    such voxels: crossing into them they meet mixed ones first)."""
+    scene, world, obs = _scene_world("garage-pillars")
+    table, work = fcl_table(), workspace()
+    counter = np.zeros(1, np.int64)
+    poses = _random_poses(scene, 4000, 2)
+    found = 0
+    for a in poses:
+        fast_flag(obs, *a)
+        b = a + np.array([1e-3, 0.0, 0.0])
+        if obs.voxels[_voxel(obs, a)] == code and _voxel(obs, a) == _voxel(obs, b):
+            assert motion_check(obs, a, b, R, 0.05, table, counter, work) == INVALID
+            assert not world.is_valid(a)
+            found += 1
+    assert found > 10
+
