@@ -1,6 +1,7 @@
 """The compiled planner's shortcuts that must not change what it computes: settled voxels
 (free ones remembered, read by the motion check itself), checked against the world's own
-test on the motion validator's samples, cold and warm."""
+test on the motion validator's samples, cold and warm; the lateral bound of the neighbour
+search, checked against the Reeds-Shepp distance where it is tight."""
 
 from __future__ import annotations
 
@@ -31,6 +32,8 @@ from rs_ompl.compiled.footprint import (
     voxel_index,
     workspace,
 )
+from rs_ompl.compiled.index import beyond_reach, lateral_reach
+from rs_ompl.rs.geometric import distance_one
 from rs_ompl.rs.sampling import curve_samples
 from rs_ompl.world.bundled import resolve_scene
 from rs_ompl.world.collision import World
@@ -139,3 +142,57 @@ def test_a_motion_within_settled_invalid_voxels_is_invalid(code):
             found += 1
     assert found > 10
 
+
+def _arc_pairs(rng, n, offset):
+    """Pairs joined by one arc of at most a quarter turn, in either gear: the lateral bound
+    is tight on them (the offset from the start's heading line is ``r (1 - cos(L / r))``)."""
+    a = np.column_stack([offset + rng.uniform(-5, 5, n), offset + rng.uniform(-5, 5, n),
+                         rng.uniform(-math.pi, math.pi, n)])
+    length = rng.uniform(1e-6, 0.5 * math.pi * R, n)
+    turn = length / R * rng.choice([-1.0, 1.0], n)
+    gear = rng.choice([-1.0, 1.0], n)
+    x = gear * R * np.sin(np.abs(turn))
+    y = np.sign(turn) * R * (1.0 - np.cos(turn))
+    c, s = np.cos(a[:, 2]), np.sin(a[:, 2])
+    b = np.column_stack([a[:, 0] + c * x - s * y, a[:, 1] + s * x + c * y,
+                         np.remainder(a[:, 2] + gear * turn + math.pi, 2 * math.pi) - math.pi])
+    return a, b
+
+
+@pytest.mark.parametrize("offset", [0.0, 1e4, 1e6])
+def test_the_lateral_bound_never_exceeds_the_distance(offset):
+    """No pose is beyond the lateral reach of its own Reeds-Shepp distance from another (so
+    no neighbour is skipped), on random pairs and on pairs one arc apart, where the bound is
+    tight and only the slack keeps rounding from crossing it."""
+    rng = np.random.default_rng(int(offset) % 97)
+    a, b = _arc_pairs(rng, 3000, offset)
+    for scale in (0.05, 0.5, 3.0, 20.0):
+        p = np.column_stack([offset + rng.uniform(-5, 5, 1000), offset + rng.uniform(-5, 5, 1000),
+                             rng.uniform(-math.pi, math.pi, 1000)])
+        q = p + np.column_stack([rng.normal(0, scale, (1000, 2)), np.zeros(1000)])
+        q[:, 2] = np.where(rng.random(1000) < 0.5, rng.uniform(-math.pi, math.pi, 1000),
+                           np.remainder(p[:, 2] + rng.normal(0, 0.05, 1000) + math.pi,
+                                        2 * math.pi) - math.pi)
+        a, b = np.vstack([a, p]), np.vstack([b, q])
+    tight = 0
+    for u, w in zip(a, b, strict=True):
+        d = distance_one(*u, *w, R, True)
+        for x, y in ((u, w), (w, u)):
+            # a margin of at least 1e-13 of the length: the slack (1e-12) keeps rounding of the
+            # offsets and of the solver's length from crossing the bound
+            reach = lateral_reach(d * (1.0 - 1e-13), R)
+            assert not beyond_reach(x, math.cos(x[2]), math.sin(x[2]), y, reach, R)
+        tight += beyond_reach(u, math.cos(u[2]), math.sin(u[2]), w,
+                              lateral_reach(0.999 * d, R), R)
+    assert tight > 2000  # the arcs: the bound is tight there
+
+
+def test_the_lateral_bound_uses_both_heading_lines():
+    """A pose straight ahead of another but turned across: its own heading line passes far
+    from the other pose (and every pose is within reach of a long enough length)."""
+    q, b = np.array([0.0, 0.0, 0.0]), np.array([2.0, 0.0, 0.5 * math.pi])
+    assert beyond_reach(q, 1.0, 0.0, b, lateral_reach(1.9, R), R)
+    assert not beyond_reach(q, 1.0, 0.0, b, lateral_reach(2.1 * R, R), R)
+    assert lateral_reach(math.inf, R) == math.inf
+    assert lateral_reach(0.5 * math.pi * R, R) == pytest.approx(R)
+    assert lateral_reach(R * (0.5 * math.pi + 2.0), R) == pytest.approx(3.0 * R)

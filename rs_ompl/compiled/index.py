@@ -4,7 +4,13 @@ solving for every vertex: a grid over positions and a lower bound of the metric.
 The shortest path between two poses is no shorter than the straight line between their
 positions, nor than ``r |wrap(yaw1 - yaw0)|`` (the heading turns at most 1/r per metre); a
 vertex whose bound exceeds the ``k``-th best distance found so far (nearest: ``k = 1``) or
-the radius (near) cannot be a neighbour, and only the others are solved exactly. Each cell
+the radius (near) cannot be a neighbour, and only the others are solved exactly. Those
+passing it face a second bound before their solve, the lateral one (:func:`lateral_reach`):
+a path of length ``L`` with curvature at most ``1/r`` ends no farther than
+``r (1 - cos(L / r))`` (up to a quarter turn; beyond it, one metre per metre) from the line
+through its start along the start's heading, in any gear, and, driven backwards, from the
+line through its end; a vertex off either line by more than the reach of the bound's length
+cannot be a neighbour either (measured: about a third of the solves remain). Each cell
 keeps its vertices in ``HEADING_BINS`` lists by heading, so whole lists are skipped on the
 heading bound too. Cells are visited in rings around the query's cell, nearest rings first,
 until a ring's distance exceeds the best. Ties are broken by vertex index (the lower wins,
@@ -83,6 +89,33 @@ def lower_bound(a, b, radius):
 
 
 @kjit
+def lateral_reach(length, radius):
+    """The farthest a path of ``length`` metres with curvature at most ``1 / radius`` gets from
+    the line through its start along the start's heading, in any gear: ``|y(L)| <= int_0^L
+    |sin theta(s)| ds`` with ``|theta(s)| <= s / radius``, i.e. ``radius (1 - cos(L /
+    radius))`` up to a quarter turn and one metre per metre after it; the length is first
+    grown as :func:`lower_bound` shrinks the bound (``inf`` stays ``inf``)."""
+    length = length + BOUND_SLACK * (length + radius)
+    if length <= 0.5 * math.pi * radius:
+        return radius * (1.0 - math.cos(length / radius))
+    return radius + (length - 0.5 * math.pi * radius)
+
+
+@kjit
+def beyond_reach(q, cq, sq, b, reach, radius):
+    """Whether pose ``b`` lies farther than ``reach`` (a :func:`lateral_reach`) from the
+    heading line of pose ``q`` (``cq, sq``: the cosine and sine of its yaw) or ``q`` from
+    ``b``'s: then no path between them is as short as the length of that reach. The offsets
+    are shrunk by ``BOUND_SLACK`` times the radius and ``q``'s coordinates (their rounding is
+    ~1e-16 of those)."""
+    dx, dy = b[0] - q[0], b[1] - q[1]
+    slack = BOUND_SLACK * (radius + abs(q[0]) + abs(q[1]))
+    if abs(dy * cq - dx * sq) - slack > reach:
+        return True
+    return abs(dy * math.cos(b[2]) - dx * math.sin(b[2])) - slack > reach
+
+
+@kjit
 def cell_xy(grid, x, y):
     """The cell ``(i, k)`` of a position (clamped to the grid)."""
     nx, ny = int(grid[3]), int(grid[4])
@@ -133,8 +166,9 @@ def nearest_k(grid, head, nxt, poses, q, radius, k, out, dist, cand, cand_lb, co
 
     Ring by ring, the vertices whose bound does not exceed the ``k``-th best distance so far
     (infinite while fewer are found) are solved in increasing order of their bound (``cand``,
-    ``cand_lb``: scratch of the tree's size, a heap), until the next bound exceeds it;
-    ``counter[0]`` counts exact solves."""
+    ``cand_lb``: scratch of the tree's size, a heap), until the next bound exceeds it, save
+    those beyond the lateral reach of it (:func:`beyond_reach`); ``counter[0]`` counts exact
+    solves."""
     if k <= 0:
         return 0
     found, bound = 0, math.inf
@@ -143,6 +177,7 @@ def nearest_k(grid, head, nxt, poses, q, radius, k, out, dist, cand, cand_lb, co
     cell = 1.0 / grid[2]
     gaps = np.empty(HEADING_BINS)
     bin_gaps(q[2], radius, gaps)
+    cq, sq, reach = math.cos(q[2]), math.sin(q[2]), math.inf
     for ring in range(max(nx, ny)):
         if ring > 0 and (ring - 1) * cell * (1.0 - BOUND_SLACK) > bound:
             break
@@ -162,12 +197,15 @@ def nearest_k(grid, head, nxt, poses, q, radius, k, out, dist, cand, cand_lb, co
             lb, v, m = heap_pop(cand_lb, cand, m)
             if lb > bound:
                 break
+            if beyond_reach(q, cq, sq, poses[v], reach, radius):
+                continue
             counter[0] += 1
             d = distance_one(poses[v, 0], poses[v, 1], poses[v, 2], q[0], q[1], q[2], radius,
                              True)
             found = _keep(out, dist, found, k, v, d)
-            if found == k:
+            if found == k and dist[k - 1] < bound:
                 bound = dist[k - 1]
+                reach = lateral_reach(bound, radius)
     return found
 
 
@@ -200,38 +238,40 @@ def _keep(out, dist, found, k, v, d):
 def near(grid, head, nxt, poses, q, radius, r, out, dist, counter):
     """The vertices within Reeds-Shepp distance ``r`` of ``q`` (``<= r``, OMPL's nearestR),
     written to ``out`` with their distances in ``dist``, sorted by distance then index; their
-    count (at most ``out.size``: the caller sizes it to the tree)."""
+    count (at most ``out.size``: the caller sizes it to the tree). The lists are walked here,
+    not in a function per list: each call of a compiled function costs an atomic reference
+    count increment and decrement per array it takes (measured: a tenth of an iteration)."""
     nx = int(grid[3])
     i0, k0 = cell_xy(grid, q[0] - r, q[1] - r)
     i1, k1 = cell_xy(grid, q[0] + r, q[1] + r)
     gaps = np.empty(HEADING_BINS)
     bin_gaps(q[2], radius, gaps)
+    cq, sq, reach = math.cos(q[2]), math.sin(q[2]), lateral_reach(r, radius)
     n = 0
     for k in range(k0, k1 + 1):
         for i in range(i0, i1 + 1):
             if cell_gap(grid, i, k, q[0], q[1]) > r:
                 continue
             for h in range(HEADING_BINS):
-                if gaps[h] <= r:
-                    n = _near_list(head[(k * nx + i) * HEADING_BINS + h], nxt, poses, q,
-                                   radius, r, out, dist, n, counter)
+                v = head[(k * nx + i) * HEADING_BINS + h] if gaps[h] <= r else -1
+                while v >= 0:
+                    if lower_bound(q, poses[v], radius) <= r and not beyond_reach(
+                            q, cq, sq, poses[v], reach, radius):
+                        counter[0] += 1
+                        d = distance_one(poses[v, 0], poses[v, 1], poses[v, 2], q[0], q[1],
+                                         q[2], radius, True)
+                        if d <= r:
+                            n = _sorted_insert(out, dist, n, v, d)
+                    v = nxt[v]
     return n
 
 
 @kjit
-def _near_list(v, nxt, poses, q, radius, r, out, dist, n, counter):
-    """:func:`near` over one list (from vertex ``v``): the new count."""
-    while v >= 0:
-        if lower_bound(q, poses[v], radius) <= r:
-            counter[0] += 1
-            d = distance_one(poses[v, 0], poses[v, 1], poses[v, 2], q[0], q[1], q[2], radius,
-                             True)
-            if d <= r:
-                j = n  # insertion by (distance, index)
-                while j > 0 and (dist[j - 1] > d or (dist[j - 1] == d and out[j - 1] > v)):
-                    out[j], dist[j] = out[j - 1], dist[j - 1]
-                    j -= 1
-                out[j], dist[j] = v, d
-                n += 1
-        v = nxt[v]
-    return n
+def _sorted_insert(out, dist, n, v, d):
+    """Insert ``(d, v)`` into the ``n`` pairs sorted by (distance, index); the new count."""
+    j = n
+    while j > 0 and (dist[j - 1] > d or (dist[j - 1] == d and out[j - 1] > v)):
+        out[j], dist[j] = out[j - 1], dist[j - 1]
+        j -= 1
+    out[j], dist[j] = v, d
+    return n + 1
