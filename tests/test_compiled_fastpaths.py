@@ -32,7 +32,7 @@ from rs_ompl.compiled.footprint import (
     voxel_index,
     workspace,
 )
-from rs_ompl.compiled.index import beyond_reach, lateral_reach
+from rs_ompl.compiled.index import beyond_reach, lateral_reach, planar
 from rs_ompl.rs.geometric import distance_one
 from rs_ompl.rs.sampling import curve_samples
 from rs_ompl.world.bundled import resolve_scene
@@ -196,3 +196,13 @@ def test_the_lateral_bound_uses_both_heading_lines():
     assert lateral_reach(math.inf, R) == math.inf
     assert lateral_reach(0.5 * math.pi * R, R) == pytest.approx(R)
     assert lateral_reach(R * (0.5 * math.pi + 2.0), R) == pytest.approx(3.0 * R)
+
+
+def test_planar_is_hypot_within_rounding():
+    """The neighbour search's planar distance: libm's hypot within 1e-15 relative (the bounds'
+    slack is 1e-12) on offsets from 1e-100 to 1e100, and hypot itself where squares overflow."""
+    rng = np.random.default_rng(4)
+    for dx, dy in 10.0 ** rng.uniform(-100, 100, (2000, 2)) * rng.choice([-1, 1], (2000, 2)):
+        assert planar(dx, dy) == pytest.approx(math.hypot(dx, dy), rel=1e-15)
+    assert planar(1e200, -1e200) == math.hypot(1e200, 1e200)
+    assert planar(0.0, 0.0) == 0.0

@@ -82,9 +82,17 @@ def next_uniform(state):
 
 
 @kjit
+def planar(dx, dy):
+    """``hypot(dx, dy)`` within rounding (~1e-16 relative, far inside ``BOUND_SLACK``) at a
+    fraction of libm's cost (it was a tenth of an iteration); libm's beyond ``1e150``."""
+    e = math.sqrt(dx * dx + dy * dy)
+    return e if e < 1e150 else math.hypot(dx, dy)
+
+
+@kjit
 def lower_bound(a, b, radius):
     """A lower bound of the Reeds-Shepp distance between poses ``a`` and ``b`` (metres)."""
-    d = max(math.hypot(b[0] - a[0], b[1] - a[1]), radius * abs(wrap_angle(b[2] - a[2])))
+    d = max(planar(b[0] - a[0], b[1] - a[1]), radius * abs(wrap_angle(b[2] - a[2])))
     return d - BOUND_SLACK * (d + radius)
 
 
@@ -136,7 +144,7 @@ def cell_gap(grid, i, k, x, y):
     hi_y = math.inf if k == ny - 1 else grid[1] + (k + 1) * inv
     dx = max(lo_x - x, 0.0, x - hi_x)
     dy = max(lo_y - y, 0.0, y - hi_y)
-    return math.hypot(dx, dy) * (1.0 - BOUND_SLACK)
+    return planar(dx, dy) * (1.0 - BOUND_SLACK)
 
 
 @kjit
