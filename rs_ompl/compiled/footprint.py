@@ -24,9 +24,10 @@ grown footprint is ``FREE``, or whose shrunk footprint is ``HIT`` or has a corne
 outside the bounds, settles every pose in it; each voxel is settled on its first visit and
 remembered (``voxels``: 0 not visited, ``VOXEL_FREE``, ``OUTSIDE``, ``HIT`` or ``MIXED``; a
 free voxel has its own code, as ``FREE`` is 0). :func:`motion_check` reads a settled voxel
-itself, without a call per pose (each call of a compiled function taking :class:`Obstacles`
-costs an atomic reference-count increment and decrement per array of it: measured, most of
-a pose's cost).
+itself, without a call per pose, and tests a pose of a mixed voxel by one call (each call
+of a compiled function taking :class:`Obstacles` costs an atomic reference-count increment
+and decrement per array of it when its callees may raise: measured, most of a pose's
+cost).
 
 :func:`motion_check` tests the very poses
 :class:`rs_ompl.ompl_plugin.motion_validator.ReedsSheppMotionValidator` tests (the rows of
@@ -277,7 +278,13 @@ def _wait_for(table, x, y, h):
 def row_check(obs, x, y, h, table):
     """One pose of a motion: ``VALID``, ``INVALID`` or ``PENDING`` (FCL's answer is needed:
     the pose is added to ``table.pending``)."""
-    flag = fast_flag(obs, x, y, h)
+    return settle(fast_flag(obs, x, y, h), x, y, h, table)
+
+
+@kjit
+def settle(flag, x, y, h, table):
+    """:func:`row_check` of a pose whose flag is known: FCL's answer in the table for an
+    ``UNSURE`` one, else ``PENDING``."""
     if flag == FREE:
         return VALID
     if flag != UNSURE:
@@ -348,8 +355,12 @@ def motion_check(obs, a, b, radius, step, table, counter, work):
             code = voxels[v] if v >= 0 else 0  # a settled voxel, read here (no call)
             if code == VOXEL_FREE:
                 continue
-            ok = INVALID if code == OUTSIDE or code == HIT else row_check(obs, px, py, ph,
-                                                                          table)
+            if code == OUTSIDE or code == HIT:
+                return INVALID
+            # a mixed voxel: the pose's own test (pose_flag), called directly
+            flag = _flag(obs, px, py, ph, 0.0, CLEAR_MARGIN, HIT_MARGIN) if code == MIXED \
+                else fast_flag(obs, px, py, ph)
+            ok = settle(flag, px, py, ph, table)
             if ok == INVALID:
                 return INVALID
             waiting = waiting or ok == PENDING

@@ -152,17 +152,18 @@ def add_start(t, x, y, yaw):
 
 
 @kjit
-def _sample(t, p, bounds, goals):
-    q = t.sample
+def _sample(q, rng, ints, p, bounds, goals):
+    """The sample into ``q`` (the tree's ``sample``; its ``rng`` and ``ints``: the arrays it
+    needs, not the tree, whose every array a call would count references of)."""
     g = goals.shape[0]
-    if g > 0 and t.ints[NGOAL] < g and next_uniform(t.rng) < p[GOAL_BIAS]:
-        k = t.ints[GOALPOS]
+    if g > 0 and ints[NGOAL] < g and next_uniform(rng) < p[GOAL_BIAS]:
+        k = ints[GOALPOS]
         q[0], q[1], q[2] = goals[k, 0], goals[k, 1], goals[k, 2]
-        t.ints[GOALPOS] = (k + 1) % g
+        ints[GOALPOS] = (k + 1) % g
     else:
-        q[0] = bounds[0] + (bounds[1] - bounds[0]) * next_uniform(t.rng)
-        q[1] = bounds[2] + (bounds[3] - bounds[2]) * next_uniform(t.rng)
-        q[2] = wrap_angle(-math.pi + 2.0 * math.pi * next_uniform(t.rng))
+        q[0] = bounds[0] + (bounds[1] - bounds[0]) * next_uniform(rng)
+        q[1] = bounds[2] + (bounds[3] - bounds[2]) * next_uniform(rng)
+        q[2] = wrap_angle(-math.pi + 2.0 * math.pi * next_uniform(rng))
 
 
 @kjit
@@ -266,15 +267,16 @@ def _check_rewires(t, p, obs, table, k, parent, new_cost, gl):
 
 
 @kjit
-def _goal_distance(t, p, goals, v):
-    """The distance from vertex ``v`` to the goal states where it can matter (below the
-    threshold, or the approximate distance while no goal is reached), else ``inf``."""
-    need = p[GOAL_TOL] if t.ints[NGOAL] > 0 else max(p[GOAL_TOL], t.reals[APPROX_DIST])
+def _goal_distance(poses, ints, reals, p, goals, v):
+    """The distance from vertex ``v`` (of the tree's ``poses``, ``ints``, ``reals``) to the
+    goal states where it can matter (below the threshold, or the approximate distance while
+    no goal is reached), else ``inf``."""
+    need = p[GOAL_TOL] if ints[NGOAL] > 0 else max(p[GOAL_TOL], reals[APPROX_DIST])
     best = math.inf
     for g in range(goals.shape[0]):
-        if lower_bound(t.poses[v], goals[g], p[RADIUS]) < need:
-            t.ints[SOLVES] += 1
-            d = distance_one(t.poses[v, 0], t.poses[v, 1], t.poses[v, 2], goals[g, 0],
+        if lower_bound(poses[v], goals[g], p[RADIUS]) < need:
+            ints[SOLVES] += 1
+            d = distance_one(poses[v, 0], poses[v, 1], poses[v, 2], goals[g, 0],
                              goals[g, 1], goals[g, 2], p[RADIUS], True)
             best = min(best, d)
     return best
@@ -307,7 +309,7 @@ def _commit(t, p, goals, k, parent, new_cost, inc, g0, gl):
             t.cost[u] = through
             _update_child_costs(t, p, u)
             improved = True
-    d_goal = _goal_distance(t, p, goals, v)
+    d_goal = _goal_distance(t.poses, t.ints, t.reals, p, goals, v)
     if d_goal < p[GOAL_TOL]:
         t.in_goal[v] = True
         t.goal_list[t.ints[NGOAL]] = v
@@ -332,56 +334,51 @@ def _commit(t, p, goals, k, parent, new_cost, inc, g0, gl):
 
 
 @kjit
-def iterate(t, p, obs, bounds, goals, table):
-    """One RRT* iteration: ``DONE``, ``SATISFIED`` or ``WAIT`` (FCL must answer the poses in
-    ``table.pending``; nothing in the tree changed)."""
-    _sample(t, p, bounds, goals)
-    q = t.sample
-    nv, d = nearest(t.grid, t.cell_head, t.cell_next, t.poses, q, p[RADIUS], t.cand,
-                    t.cand_lb, t.ints[SOLVES:SOLVES + 1])
-    if d > p[RANGE]:
-        x, y, h = curve_pose_kernel(t.poses[nv, 0], t.poses[nv, 1], t.poses[nv, 2], q[0], q[1],
-                                    q[2], p[RADIUS], p[RANGE])
-        t.new[0], t.new[1], t.new[2] = x, y, h
-        d = distance_one(t.poses[nv, 0], t.poses[nv, 1], t.poses[nv, 2], x, y, h, p[RADIUS],
-                         True)
-    else:
-        t.new[0], t.new[1], t.new[2] = q[0], q[1], q[2]
-    t.ints[CHECKS] += 1
-    ok = motion_check(obs, t.poses[nv], t.new, p[RADIUS], p[STEP], table,
-                      t.ints[POSES:POSES + 1], t.work)
-    if ok == PENDING:
-        return WAIT
-    if ok == INVALID:
-        return DONE
-    card = t.ints[N] + 1.0
-    r = min(p[RANGE], p[R_RRT] * (math.log(card) / card) ** p[INV_DIM])
-    k = near(t.grid, t.cell_head, t.cell_next, t.poses, t.new, p[RADIUS], r, t.nbh, t.nbh_d,
-             t.ints[SOLVES:SOLVES + 1])
-    price_neighbours(t, k, p[RADIUS], p[REVERSE], p[CUSP], p[BACKWARDS])
-    parent, new_cost, inc, g0, gl = _choose_parent(t, p, obs, table, k, nv, d)
-    if parent == -2 or not _check_rewires(t, p, obs, table, k, parent, new_cost, gl):
-        return WAIT
-    return _commit(t, p, goals, k, parent, new_cost, inc, g0, gl)
-
-
-@kjit
 def run_chunk(t, p, obs, bounds, goals, table, iterations):
-    """Up to ``iterations`` iterations; ``(outcome, done)``: ``DONE`` (all ran), ``SATISFIED``
-    or ``WAIT`` (the last one waits for FCL and will run again from the same state)."""
+    """Up to ``iterations`` RRT* iterations; ``(outcome, done)``: ``DONE`` (all ran),
+    ``SATISFIED`` or ``WAIT`` (the last one waits for FCL: the poses in ``table.pending``; it
+    changed nothing in the tree and will run again from the same state). The iteration is
+    written out here, not called: a call taking the tree counts references of its every
+    array."""
     for done in range(iterations):
         rng, goal_pos = t.rng[0], t.ints[GOALPOS]
         if t.ints[RETRY] == 0:
             table.n[0] = 0
         table.n[1] = 0
         t.ints[ITER] += 1
-        outcome = iterate(t, p, obs, bounds, goals, table)
-        if outcome == WAIT:
+        _sample(t.sample, t.rng, t.ints, p, bounds, goals)
+        q = t.sample
+        nv, d = nearest(t.grid, t.cell_head, t.cell_next, t.poses, q, p[RADIUS], t.cand,
+                        t.cand_lb, t.ints[SOLVES:SOLVES + 1])
+        if d > p[RANGE]:
+            x, y, h = curve_pose_kernel(t.poses[nv, 0], t.poses[nv, 1], t.poses[nv, 2], q[0],
+                                        q[1], q[2], p[RADIUS], p[RANGE])
+            t.new[0], t.new[1], t.new[2] = x, y, h
+            d = distance_one(t.poses[nv, 0], t.poses[nv, 1], t.poses[nv, 2], x, y, h,
+                             p[RADIUS], True)
+        else:
+            t.new[0], t.new[1], t.new[2] = q[0], q[1], q[2]
+        t.ints[CHECKS] += 1
+        ok = motion_check(obs, t.poses[nv], t.new, p[RADIUS], p[STEP], table,
+                          t.ints[POSES:POSES + 1], t.work)
+        parent, k, new_cost, inc, g0, gl = -1, 0, 0.0, 0.0, 0, 0
+        if ok == VALID:
+            card = t.ints[N] + 1.0
+            r = min(p[RANGE], p[R_RRT] * (math.log(card) / card) ** p[INV_DIM])
+            k = near(t.grid, t.cell_head, t.cell_next, t.poses, t.new, p[RADIUS], r, t.nbh,
+                     t.nbh_d, t.ints[SOLVES:SOLVES + 1])
+            price_neighbours(t.poses, t.new, t.nbh, t.nbh_d, k, t.nbh_in, t.nbh_out,
+                             t.nbh_g0, t.nbh_gl, p[RADIUS], p[REVERSE], p[CUSP], p[BACKWARDS])
+            parent, new_cost, inc, g0, gl = _choose_parent(t, p, obs, table, k, nv, d)
+            if parent != -2 and not _check_rewires(t, p, obs, table, k, parent, new_cost, gl):
+                parent = -2
+        if ok == PENDING or parent == -2:
             t.rng[0], t.ints[GOALPOS] = rng, goal_pos
             t.ints[ITER] -= 1
             t.ints[RETRY] = 1
             return WAIT, done
         t.ints[RETRY] = 0
-        if outcome == SATISFIED:
+        if ok == VALID and _commit(t, p, goals, k, parent, new_cost, inc, g0,
+                                   gl) == SATISFIED:
             return SATISFIED, done + 1
     return DONE, iterations

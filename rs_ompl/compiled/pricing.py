@@ -45,12 +45,15 @@ def junction(cusp, last, first):
 
 
 @kjit
-def price_neighbours(t, k, radius, reverse, cusp, backwards):
-    """``nbh_in`` / ``nbh_out`` of tree ``t``: the edge costs between each of its ``k``
-    neighbours and the new vertex, with the gears of the curve neighbour -> new."""
+def price_neighbours(poses, new, nbh, nbh_d, k, nbh_in, nbh_out, nbh_g0, nbh_gl, radius,
+                     reverse, cusp, backwards):
+    """``nbh_in`` / ``nbh_out`` (of a tree's arrays of those names: the arrays, not the tree,
+    whose every array a call would count references of): the edge costs between each of the
+    ``k`` neighbours ``nbh`` (at distances ``nbh_d``) and the new vertex ``new``, with the
+    gears of the curve neighbour -> new (``nbh_g0``, ``nbh_gl``)."""
     for i in range(k):
-        t.nbh_in[i], t.nbh_out[i], t.nbh_g0[i], t.nbh_gl[i] = edge_costs(
-            t.poses[t.nbh[i]], t.new, t.nbh_d[i], radius, reverse, cusp, backwards)
+        nbh_in[i], nbh_out[i], nbh_g0[i], nbh_gl[i] = edge_costs(
+            poses[nbh[i]], new, nbh_d[i], radius, reverse, cusp, backwards)
 
 
 @kjit
