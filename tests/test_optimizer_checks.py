@@ -5,6 +5,7 @@ heuristic against the weighted costs it bounds."""
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -92,3 +93,41 @@ def test_compiled_curve_check_asks_fcl_where_the_footprint_test_cannot_decide():
     assert check.fcl_calls > 0
     far = np.array([1e11, 0.0, 0.0])
     assert not check.free(steering, np.zeros(3), far, 1)
+
+
+def test_escape_rounds_run_while_time_is_left_until_enough_gain_nothing():
+    """An optimal input (a straight drive in an empty world): the local rounds stop after one
+    round that gains nothing; then ESCAPES escape rounds, each gaining nothing, and no more."""
+    from rs_ompl.planning.edges import EdgeCheck, SampledCheck  # noqa: PLC0415
+    from rs_ompl.planning.optimize import ESCAPES, OptimizeSettings, optimize  # noqa: PLC0415
+    from rs_ompl.rs.solver import shortest_path  # noqa: PLC0415
+
+    paths = [shortest_path((0.0, 0.0, 0.0), (6.0, 0.0, 0.0), 1.0)]
+    out = optimize(paths, Steering(1.0, Cost(1.0, 3.0)),
+                   EdgeCheck((SampledCheck(lambda p: False, 0.05),)),
+                   lambda p: np.ones(len(p), bool), time.perf_counter() + 120.0,
+                   OptimizeSettings())
+    assert out.cost_after == out.cost_before
+    assert ESCAPES > 0 and out.rounds == 1 + ESCAPES
+
+
+def test_the_optimizer_gets_the_finer_check_when_the_stage_did_not_run(monkeypatch):
+    """plan() hands the optimizer the tight-end stage's 1 cm world also where the stage did not
+    run (a 3-cusp three-point turn passes nearer the kerbs than the planner's 5 cm padding)."""
+    import rs_ompl.planning.facade as facade  # noqa: PLC0415
+    from rs_ompl.planning import plan  # noqa: PLC0415
+    from rs_ompl.planning.stage_settings import STAGE_RESOLUTION  # noqa: PLC0415
+
+    seen = []
+    real = facade.optimize_solution
+
+    def spy(curves, cost, planning_world, step, fine, *args, **kwargs):
+        seen.append(fine)
+        return real(curves, cost, planning_world, step, fine, *args, **kwargs)
+
+    monkeypatch.setattr(facade, "optimize_solution", spy)
+    r = plan(resolve_scene("parallel-parking"), "rrtstar", 120.0, seed=1, max_iterations=300,
+             tight_end=False)
+    assert r.solved and "tight_end_poses" not in r.stats  # the stage did not run
+    assert seen and seen[0] is not None and seen[0].world is not None
+    assert seen[0].world.padding == pytest.approx(0.5 * STAGE_RESOLUTION)
