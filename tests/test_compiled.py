@@ -115,8 +115,9 @@ def test_three_way_flags_agree_with_fcl(name):
     assert {FREE, HIT, OUTSIDE} <= seen
 
 
-def _fcl_check(obs, world, a, b, step):
-    """The compiled motion check with FCL answering its pending poses."""
+def fcl_check(obs, world, a, b, step):
+    """The compiled motion check with FCL answering its pending poses (also used by
+    tests/test_compiled_fastpaths.py)."""
     table, work = fcl_table(), workspace()
     counter = np.zeros(1, np.int64)
     while True:
@@ -147,7 +148,7 @@ def test_motion_check_equals_the_validators_samples(name):
         b = a + 0.3 * (b - a) if rng.random() < 0.5 else b  # short motions too
         b[2] = math.remainder(b[2], 2 * math.pi)
         want = not world.any_invalid(curve_samples(a, b, R, step))
-        got = _fcl_check(obs, world, a, b, step)
+        got = fcl_check(obs, world, a, b, step)
         assert got == (VALID if want else INVALID)
         answers.append(want)
     assert 5 < sum(answers) < len(answers) - 5

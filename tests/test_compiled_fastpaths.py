@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 import pytest
+from test_compiled import fcl_check
 
 from rs_ompl.compiled.footprint import (
     FREE,
@@ -22,7 +23,6 @@ from rs_ompl.compiled.footprint import (
     INVALID,
     MIXED,
     OUTSIDE,
-    PENDING,
     VALID,
     VOXEL_FREE,
     fast_flag,
@@ -85,22 +85,6 @@ def test_voxel_index_matches_the_grid():
     assert _voxel(obs, (x, g[GY] + int(g[GNY]) / g[GINV] + 1e-6, 0.0)) == -1
 
 
-def _fcl_check(obs, world, a, b, step):
-    """The compiled motion check with FCL answering its pending poses."""
-    table, work = fcl_table(), workspace()
-    counter = np.zeros(1, np.int64)
-    while True:
-        table.n[1] = 0
-        ok = motion_check(obs, a, b, R, step, table, counter, work)
-        if ok != PENDING:
-            return ok
-        for pose in table.pending[:table.n[1]].copy():
-            k = table.n[0]
-            table.known[k] = pose
-            table.hit[k] = world.collides(pose)
-            table.n[0] = k + 1
-
-
 @pytest.mark.parametrize("name", ["garage-pillars", "garage-entrance"])
 def test_motion_checks_on_settled_voxels_equal_the_world(name):
     """Motions checked twice (voxels cold, then settled by the first pass: the check reads
@@ -117,7 +101,7 @@ def test_motion_checks_on_settled_voxels_equal_the_world(name):
         pairs.append((a, b))
         want.append(VALID if not world.any_invalid(curve_samples(a, b, R, step)) else INVALID)
     for _ in range(2):
-        assert [_fcl_check(obs, world, a, b, step) for a, b in pairs] == want
+        assert [fcl_check(obs, world, a, b, step) for a, b in pairs] == want
     assert 10 < want.count(VALID) < len(want) - 10
     codes = set(np.unique(obs.voxels).tolist())
     assert {VOXEL_FREE, HIT} <= codes
