@@ -42,6 +42,7 @@ from .weighted_words import (
     cost_weights,
     csc_words,
     gear_changes,
+    reaches,
     word_cost,
 )
 from .words import COUNT, GEAR, INDEX, STEER
@@ -75,6 +76,33 @@ def _build(sources: int):
     files."""
 
     @njit(cache=True)
+    def _search(x0, y0, t0, x1, y1, t1, radius, weights, seed):
+        """The family's least cost at unit radius, ``(best, seeded, goal)``: ``seeded`` when the
+        answer is the kernel's shortest path (``seed``), which needs no check; ``goal`` in the
+        start's frame (zeros if the seed ended the search at once); ``sources`` makes part of
+        its cache key (a closure variable), as in :func:`weighted_solve`."""
+        if seed and sources >= 0:
+            shortest, n, steers, gears, lengths = _seed(x0, y0, t0, x1, y1, t1, radius)
+            best = (word_cost(n, gears, lengths, weights[0], weights[1], weights[2], weights[3]),
+                    n, steers, gears, lengths)
+            done = best[0] <= word_cost(n, gears, lengths, 1.0, 0.0, weights[2], weights[3]) and \
+                gear_changes(n, gears, lengths, weights[2], weights[3]) == 0
+            # (the shortest path then costs its length, which no path undercuts)
+        else:
+            shortest, done, best = 0.0, False, (INF, 0, NO_STEPS, NO_STEPS, NO_LENGTHS)
+        first, goal = best[0], (0.0, 0.0, 0.0)
+        if not done:
+            x, y, phi = relative_goal(x0, y0, t0, x1, y1, t1, radius)
+            hs, hc = math.sin(0.5 * phi), math.cos(0.5 * phi)
+            v = (2.0 * hs * hc, 2.0 * hs * hs, 2.0 * hc * hc)  # sin, 1 - cos, 1 + cos of phi
+            goal = (x, y, phi)
+            best = csc_words(best, goal, v, shortest, weights)
+            best = ccc_words(best, goal, v, shortest, weights)
+            if shortest + weights[1] < best[0]:  # every other word changes gear at least once
+                best = other_words(best, goal, v, shortest, weights)
+        return best, seed and best[0] == first, goal  # (only a cheaper one replaces the seed)
+
+    @njit(cache=True)
     def weighted_solve(x0, y0, t0, x1, y1, t1, radius, reverse, cusp, start_gear, seed=True):
         """The least-cost path of the family: ``(cost, n, steers, gears, lengths)``, cost and
         lengths in metres (NaN cost outside :mod:`rs_ompl.rs.domain`); ``steers`` +1 L, 0 S,
@@ -88,25 +116,16 @@ def _build(sources: int):
         if not in_domain(x0, y0, t0, x1, y1, t1, radius) or sources < 0:
             return (math.nan, 0, NO_STEPS, NO_STEPS, NO_LENGTHS)
         empty = EMPTY_LENGTH / radius
-        weights = cost_weights(reverse, cusp / radius, start_gear, empty)  # unit radius
-        if seed:
-            shortest, n, steers, gears, lengths = _seed(x0, y0, t0, x1, y1, t1, radius)
-            best = (word_cost(n, gears, lengths, reverse, weights[1], start_gear, empty), n,
-                    steers, gears, lengths)
-            done = best[0] <= word_cost(n, gears, lengths, 1.0, 0.0, start_gear, empty) and \
-                gear_changes(n, gears, lengths, start_gear, empty) == 0
-            # (the shortest path then costs its length, which no path undercuts)
-        else:
-            shortest, done, best = 0.0, False, (INF, 0, NO_STEPS, NO_STEPS, NO_LENGTHS)
-        if not done:
-            x, y, phi = relative_goal(x0, y0, t0, x1, y1, t1, radius)
-            hs, hc = math.sin(0.5 * phi), math.cos(0.5 * phi)
-            v = (2.0 * hs * hc, 2.0 * hs * hs, 2.0 * hc * hc)  # sin, 1 - cos, 1 + cos of phi
-            goal = (x, y, phi)
-            best = csc_words(best, goal, v, shortest, weights)
-            best = ccc_words(best, goal, v, shortest, weights)
-            if shortest + weights[1] < best[0]:  # every other word changes gear at least once
-                best = other_words(best, goal, v, shortest, weights)
+        # the search takes cheaper candidates unchecked, then checks the one it ends with
+        # (:func:`reaches`); if that one misses the goal, it searches again checking each one
+        # as it comes, as before: both give the same answer when the first one reaches (every
+        # bound skips only what cannot beat the best, so an unchecked best skips no more than
+        # the answer itself would)
+        weights = cost_weights(reverse, cusp / radius, start_gear, empty, False)  # unit radius
+        best, seeded, goal = search(x0, y0, t0, x1, y1, t1, radius, weights, seed)
+        if not seeded and not reaches(best, goal):
+            weights = cost_weights(reverse, cusp / radius, start_gear, empty, True)
+            best = search(x0, y0, t0, x1, y1, t1, radius, weights, seed)[0]
         ls = best[4]
         return (best[0] * radius, best[1], best[2], best[3],
                 (ls[0] * radius, ls[1] * radius, ls[2] * radius, ls[3] * radius,
@@ -126,8 +145,9 @@ def _build(sources: int):
                                 start_gear, True)[0]
         return out
 
-    return weighted_solve, weighted_many
+    return _search, weighted_solve, weighted_many
 
 
-weighted_solve, weighted_many = _build(KERNEL_SOURCES)
+search, weighted_solve, weighted_many = _build(KERNEL_SOURCES)
+# (module globals, resolved when compiled: plain Python in tests when patched)
 solve_pair = weighted_solve  # the name weighted_many calls (a global: resolved when compiled)

@@ -11,6 +11,7 @@ from numba import njit
 from .angles import wrap_angle
 from .geometric import wrap_arc
 from .path import advance_jit
+from .weighted_floors import ATAN_ERR, arc_floor, fast_atan2
 
 TWO_PI = 2.0 * math.pi
 HALF_PI = 0.5 * math.pi
@@ -126,45 +127,148 @@ def split_floor(forward, backward, either, shortest, reverse):
 
 @njit(cache=True, inline="always")
 def offer(best, n, steers, gears, lengths, goal, weights):
-    """``best`` or the candidate, whichever is cheaper (the candidate only if it reaches)."""
+    """``best`` or the candidate, whichever is cheaper (the candidate only if it reaches, when
+    ``weights[4]``, the check, is on)."""
     c = word_cost(n, gears, lengths, weights[0], weights[1], weights[2], weights[3])
-    if c < best[0]:
-        total = 0.0
-        for j in range(n):
-            total += lengths[j]
-        if _reaches(n, steers, gears, lengths, goal[0], goal[1], goal[2], total):
-            return (c, n, steers, gears, lengths)
+    if c < best[0] and (not weights[4] or reaches((c, n, steers, gears, lengths), goal)):
+        return (c, n, steers, gears, lengths)
     return best
+
+
+@njit(cache=True, inline="always")
+def reaches(best, goal):
+    """Whether the candidate ``best`` reaches ``goal`` (integrated in closed form)."""
+    n, steers, gears, lengths = best[1], best[2], best[3], best[4]
+    total = 0.0
+    for j in range(n):
+        total += lengths[j]
+    return _reaches(n, steers, gears, lengths, goal[0], goal[1], goal[2], total)
 
 
 # --- CSC, one gear ----------------------------------------------------------------------------
 
 
 @njit(cache=True, inline="always")
-def csc_words(best, goal, v, shortest, weights):
-    """The 8 one-gear CSC words. The start's circle of steer ``k1`` is centred at (0, k1), the
-    goal's of steer ``k3`` at ``(x - k3 sin phi, y + k3 cos phi)``; a pose at heading ``h`` on
-    a circle of steer ``k`` is at ``centre + k (sin h, -cos h)``."""
-    x, y, phi = goal
-    sp, vers, cover = v
+def _csc_floor(g, k1, k3, s, h, phi, err, weights):
+    """A lower bound of the cost of the word ``k1 S k3`` in gear ``g`` with straight ``s``
+    whose direction is ``h`` to within ``err`` (:func:`rs_ompl.rs.weighted_floors.arc_floor`);
+    a gear change against the start gear only where some piece is surely not empty."""
     reverse, cusp, start_gear, empty = weights[0], weights[1], weights[2], weights[3]
+    low = arc_floor(g * k1 * h, err) + s + arc_floor(g * k3 * (phi - h), err)
+    cusps = cusp if start_gear != 0 and g != start_gear and low > 4.0 * empty else 0.0
+    return (1.0 if g > 0 else reverse) * low + cusps
+
+
+@njit(cache=True, inline="always")
+def _csc_floors(k1, k3, goal, v, weights):
+    """Lower bounds of the costs of ``k1 S k3`` forward and backward (INF: no such word), from
+    :func:`rs_ompl.rs.weighted_floors.fast_atan2` in place of the exact directions."""
+    x, y, phi = goal
+    dx, dy = _csc_centres(x, y, v, k1, k3)
+    if k1 == k3:
+        s = math.sqrt(dx * dx + dy * dy)  # hypot to 2 ulp: inside beaten's margin
+        hf, hb, err = fast_atan2(dy, dx), fast_atan2(-dy, -dx), ATAN_ERR + 1e-12
+    else:
+        q = dx * dx + dy * dy - 4.0
+        if q < 0.0:
+            return (INF, INF)
+        s = math.sqrt(q)
+        delta = fast_atan2(dy, dx)
+        hf = delta + fast_atan2(2.0 * k1, s)
+        hb = delta + fast_atan2(2.0 * k1, -s)
+        err = 2.0 * ATAN_ERR + 1e-12
+    return (_csc_floor(1, k1, k3, s, hf, phi, err, weights),
+            _csc_floor(-1, k1, k3, s, hb, phi, err, weights))
+
+
+@njit(cache=True, inline="always")
+def _csc_centres(x, y, v, k1, k3):
+    """``(dx, dy)`` from the start's circle of steer ``k1`` to the goal's of steer ``k3``,
+    without cancellation (geometric.py)."""
+    sp, vers, cover = v
+    return x - k3 * sp, y - k1 * (vers if k1 == k3 else cover)
+
+
+@njit(cache=True, inline="always")
+def _csc_lengths(k1, k3, g, goal, v):
+    """The lengths of the word ``k1 S k3`` in gear ``g`` (NaN first length: none). The start's
+    circle of steer ``k1`` is centred at (0, k1), the goal's of steer ``k3`` at
+    ``(x - k3 sin phi, y + k3 cos phi)``; a pose at heading ``h`` on a circle of steer ``k`` is
+    at ``centre + k (sin h, -cos h)``."""
+    x, y, phi = goal
+    dx, dy = _csc_centres(x, y, v, k1, k3)
+    if k1 == k3:  # outer tangent: D = g s (cos h, sin h)
+        s = math.hypot(dx, dy)
+        h = math.atan2(g * dy, g * dx) if s > 0.0 else 0.0
+    else:  # inner tangent: D = g s (cos h, sin h) - 2 k1 (-sin h, cos h)
+        q = dx * dx + dy * dy - 4.0
+        if q < 0.0:
+            return (math.nan, 0.0, 0.0, 0.0, 0.0)
+        s = math.sqrt(q)
+        h = math.atan2(dy, dx) + math.atan2(2.0 * k1, g * s)
+    return (snap_arc(g * k1 * h), s, snap_arc(g * k3 * (phi - h)), 0.0, 0.0)
+
+
+@njit(cache=True, inline="always")
+def _csc_straight(k1, k3, goal, v):
+    """The straight of ``k1 S k3`` (NaN: none), as :func:`_csc_lengths` computes it."""
+    dx, dy = _csc_centres(goal[0], goal[1], v, k1, k3)
+    if k1 == k3:
+        return math.hypot(dx, dy)
+    q = dx * dx + dy * dy - 4.0
+    return math.sqrt(q) if q >= 0.0 else math.nan
+
+
+@njit(cache=True, inline="always")
+def _csc_ceiling(best, goal, v, shortest, weights, floors):
+    """``(j, lengths, cost)`` of the CSC word of least floor (``j = 4 [k1 < 0] + 2 [k3 < 0] +
+    [g < 0]``, the order of :func:`csc_words`), solved exactly; cost INF if it does not reach
+    the goal (checked when :func:`offer` checks) or cannot beat ``best`` (j -1: none
+    solved). No word whose floor exceeds that cost can be the answer, wherever it comes in
+    the order: :func:`csc_words` skips it."""
+    reverse, cusp, start_gear = weights[0], weights[1], weights[2]
+    j0, low = -1, INF
+    for j in range(8):
+        g = 1 if j % 2 == 0 else -1
+        f = floors[j // 2][j % 2]
+        if f < low and word_floor(3, (g, g, g, 0, 0), shortest, reverse, cusp,
+                                  start_gear) < best[0]:
+            j0, low = j, f
+    if j0 < 0 or beaten(low, best[0]):
+        return -1, NO_LENGTHS, INF
+    k1, k3, g = (1 if j0 < 4 else -1), (1 if j0 % 4 < 2 else -1), (1 if j0 % 2 == 0 else -1)
+    lengths = _csc_lengths(k1, k3, g, goal, v)
+    if lengths[0] != lengths[0]:
+        return j0, lengths, INF
+    gears = (g, g, g, 0, 0)
+    c = word_cost(3, gears, lengths, weights[0], weights[1], weights[2], weights[3])
+    if weights[4] and not reaches((c, 3, (k1, 0, k3, 0, 0), gears, lengths), goal):
+        return j0, lengths, INF
+    return j0, lengths, c
+
+
+@njit(cache=True, inline="always")
+def csc_words(best, goal, v, shortest, weights):
+    """The 8 one-gear CSC words, in the order k1, k3, g (each in (1, -1)); the word of least
+    floor first (:func:`_csc_ceiling`), so that the others are mostly skipped by their floors
+    (:func:`_csc_floors`) before their ``atan2``."""
+    phi = goal[2]
+    reverse, cusp, start_gear, empty = weights[0], weights[1], weights[2], weights[3]
+    floors = (_csc_floors(1, 1, goal, v, weights), _csc_floors(1, -1, goal, v, weights),
+              _csc_floors(-1, 1, goal, v, weights), _csc_floors(-1, -1, goal, v, weights))
+    j0, lengths0, ceiling = _csc_ceiling(best, goal, v, shortest, weights, floors)
     for k1 in (1, -1):
         for k3 in (1, -1):
-            dx = x - k3 * sp
-            dy = y - k1 * (vers if k1 == k3 else cover)  # without cancellation (geometric.py)
-            s = delta = math.nan  # the straight and the direction of D: both gears share them
+            s = math.nan  # the straight: both gears share it
             for g in (1, -1):
+                j = (0 if k1 > 0 else 4) + (0 if k3 > 0 else 2) + (0 if g > 0 else 1)
                 gears = (g, g, g, 0, 0)
                 if word_floor(3, gears, shortest, reverse, cusp, start_gear) >= best[0]:
                     continue
                 if s != s:
-                    if k1 == k3:  # outer tangent: D = g s (cos h, sin h)
-                        s = math.hypot(dx, dy)
-                    else:  # inner tangent: D = g s (cos h, sin h) - 2 k1 (-sin h, cos h)
-                        q = dx * dx + dy * dy - 4.0
-                        if q < 0.0:
-                            break
-                        s = math.sqrt(q)
+                    s = _csc_straight(k1, k3, goal, v)
+                    if s != s:
+                        break
                 gw = 1.0 if g > 0 else reverse
                 if s * gw >= best[0]:  # the arcs only add
                     continue
@@ -174,17 +278,45 @@ def csc_words(best, goal, v, shortest, weights):
                     else 0.0  # (then some piece is not empty)
                 if beaten(gw * low + cusps, best[0]):  # (gw shortest: the floor above)
                     continue
-                if k1 == k3:
-                    h = math.atan2(g * dy, g * dx) if s > 0.0 else 0.0
-                else:
-                    delta = math.atan2(dy, dx) if delta != delta else delta
-                    h = delta + math.atan2(2.0 * k1, g * s)
-                lengths = (snap_arc(g * k1 * h), s, snap_arc(g * k3 * (phi - h)), 0.0, 0.0)
+                if beaten(floors[j // 2][j % 2], min(best[0], ceiling)):
+                    continue
+                if j == j0:  # solved already: the same lengths, its reach known
+                    if ceiling < best[0]:
+                        best = (ceiling, 3, (k1, 0, k3, 0, 0), gears, lengths0)
+                    continue
+                lengths = _csc_lengths(k1, k3, g, goal, v)
                 best = offer(best, 3, (k1, 0, k3, 0, 0), gears, lengths, goal, weights)
     return best
 
 
 # --- CCC, every gear pattern, both middle circles --------------------------------------------
+
+
+@njit(cache=True, inline="always")
+def _ccc_live(best, k1, ax, ay, dx, dy, phi, shortest, weights):
+    """Whether some gear pattern of the CCC words with these circles (see :func:`ccc_words`)
+    may beat ``best``: its gear floor (:func:`word_floor`) and the cost of its arcs' floors
+    (:func:`rs_ompl.rs.weighted_floors.arc_floor` of the directions by
+    :func:`~rs_ompl.rs.weighted_floors.fast_atan2`; priced by :func:`word_cost`, whose gear
+    changes among pieces surely not empty are no more than the word's) do not exceed it."""
+    reverse, cusp, start_gear, empty = weights[0], weights[1], weights[2], weights[3]
+    f12 = fast_atan2(k1 * ax, -k1 * ay)
+    f23 = fast_atan2(k1 * (ax - dx), -k1 * (ay - dy))
+    err = ATAN_ERR + 1e-12
+    a1, a2, a3 = k1 * f12, -k1 * (f23 - f12), k1 * (phi - f23)
+    for g1 in (1, -1):
+        t = arc_floor(g1 * a1, err)
+        for g2 in (1, -1):
+            u = arc_floor(g2 * a2, 2.0 * err)
+            for g3 in (1, -1):
+                gears = (g1, g2, g3, 0, 0)
+                if word_floor(3, gears, shortest, reverse, cusp, start_gear) >= best[0]:
+                    continue
+                low = word_cost(3, gears, (t, u, arc_floor(g3 * a3, err), 0.0, 0.0), reverse,
+                                cusp, start_gear, empty)
+                if not beaten(low, best[0]):
+                    return True
+    return False
 
 
 @njit(cache=True, inline="always")
@@ -214,6 +346,8 @@ def ccc_words(best, goal, v, shortest, weights):
         for side in (1.0, -1.0):
             ax = 0.5 * dx - side * m * dy  # c2 - c1
             ay = 0.5 * dy + side * m * dx
+            if not _ccc_live(best, k1, ax, ay, dx, dy, phi, shortest, weights):
+                continue  # no gear pattern can beat the best: no atan2
             h12 = math.atan2(k1 * ax, -k1 * ay)
             h23 = math.atan2(k1 * (ax - dx), -k1 * (ay - dy))  # (c2 - c3) from c3
             for g1 in (1, -1):
@@ -230,6 +364,8 @@ def ccc_words(best, goal, v, shortest, weights):
 
 
 @njit(cache=True, inline="always")
-def cost_weights(reverse, cusp, start_gear, empty):
-    """The weights tuple of the kernels (unit radius): ``(reverse, cusp, start_gear, empty)``."""
-    return (reverse, cusp, start_gear, empty)
+def cost_weights(reverse, cusp, start_gear, empty, check):
+    """The weights tuple of the kernels (unit radius): ``(reverse, cusp, start_gear, empty,
+    check)``; ``check`` False: :func:`offer` takes a cheaper candidate without integrating it
+    (the search then checks only the one it ends with, :func:`reaches`)."""
+    return (reverse, cusp, start_gear, empty, check)
