@@ -15,8 +15,8 @@ import hashlib
 from pathlib import Path
 
 _FILES = ("angles.py", "domain.py", "symmetry.py", "path.py", "geometric.py", "solver.py",
-          "words.py", "weighted.py", "weighted_words.py", "weighted_cusps.py", "metrics.py",
-          "table3.py", "sampling.py")
+          "words.py", "weighted.py", "weighted_words.py", "weighted_cusps.py",
+          "weighted_floors.py", "metrics.py", "table3.py", "sampling.py")
 
 
 def sources_hash(paths) -> int:
