@@ -16,7 +16,8 @@ run, configurations interleaved so that they share the machine's load:
   are roadmap iterations (OMPL's count its expansion steps too), their vertices the
   roadmap's milestones;
 * ``cpp``: ``benchmarks/cpp/rrtstar_anchor.cpp``, OMPL's RRT* with OMPL's
-  ``ReedsSheppStateSpace`` and a separating-axis footprint test in C++, built here when
+  ``ReedsSheppStateSpace`` (motions cut at the path step along their Reeds-Shepp length, as
+  ours: see the source) and a separating-axis footprint test in C++, built here when
   ``g++`` and OMPL's headers (``libompl-dev``) are present, skipped with a message otherwise.
   OMPL's Reeds-Shepp code is compiled from ``--rs-source`` (``ReedsSheppStateSpace.cpp`` of the
   installed OMPL version) with ``-O2 -DNDEBUG`` when given; else the library's own build is

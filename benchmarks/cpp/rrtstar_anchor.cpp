@@ -3,10 +3,14 @@
 // checked by a separating-axis test of the padded vehicle rectangle against convex pieces
 // (the scene's triangulated polygons, boxes and projected mesh triangles) and the bounds,
 // without FCL. Reads a problem file written by the benchmark script, prints one JSON line.
+// With a second file of motions (x0 y0 yaw0 x1 y1 yaw1 per line), plans nothing and prints per
+// motion: start valid, end valid, motion valid (OMPL's motion validator), segments, length and
+// the curve's midpoint (x y yaw).
 //
 // Problem file (whitespace-separated): bounds xmin xmax ymin ymax / radius r / body front rear
 // half / step s / range d / goal_bias g / start x y yaw / goal x y yaw / seed n / time t /
 // max_iterations n (0: none) / pieces m, then per piece: n x0 y0 ... x(n-1) y(n-1).
+#include <ompl/base/ScopedState.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
@@ -118,17 +122,24 @@ bool footprint_free(const Problem &p, double x, double y, double yaw) {
     return true;
 }
 
-}  // namespace
-
-int main(int argc, char **argv) {
-    Problem p;
-    if (argc != 2 || !read(argv[1], p)) {
-        std::cerr << "usage: rrtstar_anchor PROBLEM_FILE (see the header of the source)\n";
-        return 2;
+// OMPL's ReedsSheppStateSpace is an SE2StateSpace, a compound space, whose validSegmentCount
+// is the largest of its components' counts: the positions' straight-line distance and the
+// heading change, each at its share of the resolution, not the Reeds-Shepp length. A sideways
+// motion of 4.75 m between poses 1 m apart (radius 3 m, the bounds of angled-bay-kerbs, step
+// 0.1 m) was checked at 11 poses, 0.43 m apart: thin obstacles (the 0.15 m kerbs) were
+// crossed between two checked poses. Counted by the path's length, as the world's motion check
+// counts (ceil(length / step) pieces, StateSpace's own rule), the motions are checked at the
+// resolution of ours.
+class LengthCountedReedsShepp : public ob::ReedsSheppStateSpace {
+public:
+    using ob::ReedsSheppStateSpace::ReedsSheppStateSpace;
+    unsigned int validSegmentCount(const ob::State *a, const ob::State *b) const override {
+        return ob::StateSpace::validSegmentCount(a, b);
     }
-    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    ompl::RNG::setSeed(p.seed);
-    auto space = std::make_shared<ob::ReedsSheppStateSpace>(p.radius);
+};
+
+ob::SpaceInformationPtr space_information(const Problem &p) {
+    auto space = std::make_shared<LengthCountedReedsShepp>(p.radius);
     ob::RealVectorBounds bounds(2);
     bounds.setLow(0, p.bounds[0]);
     bounds.setHigh(0, p.bounds[1]);
@@ -143,6 +154,45 @@ int main(int argc, char **argv) {
     si->setMotionValidator(std::make_shared<ob::ReedsSheppMotionValidator>(si));
     si->setStateValidityCheckingResolution(p.step / space->getMaximumExtent());
     si->setup();
+    return si;
+}
+
+// The check mode: the anchor's answers on the motions of a file (see the header).
+int check_motions(const ob::SpaceInformationPtr &si, const char *file) {
+    std::ifstream in(file);
+    const auto &space = si->getStateSpace();
+    ob::ScopedState<> a(space), b(space), mid(space);
+    double q[6];
+    std::cout.precision(17);
+    while (in >> q[0] >> q[1] >> q[2] >> q[3] >> q[4] >> q[5]) {
+        for (int k = 0; k < 3; ++k) {
+            a[k] = q[k];
+            b[k] = q[3 + k];
+        }
+        std::cout << si->isValid(a.get()) << " " << si->isValid(b.get()) << " "
+                  << si->checkMotion(a.get(), b.get()) << " "
+                  << space->validSegmentCount(a.get(), b.get()) << " "
+                  << si->distance(a.get(), b.get()) << " ";
+        space->interpolate(a.get(), b.get(), 0.5, mid.get());
+        std::cout << mid[0] << " " << mid[1] << " " << mid[2] << "\n";
+    }
+    return in.eof() ? 0 : 2;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+    Problem p;
+    if (argc < 2 || argc > 3 || !read(argv[1], p)) {
+        std::cerr << "usage: rrtstar_anchor PROBLEM_FILE [MOTIONS_FILE] (see the header of the "
+                     "source)\n";
+        return 2;
+    }
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    ompl::RNG::setSeed(p.seed);
+    auto si = space_information(p);
+    if (argc == 3) return check_motions(si, argv[2]);
+    auto space = si->getStateSpace();
     auto pdef = std::make_shared<ob::ProblemDefinition>(si);
     ob::ScopedState<> start(space), goal(space);
     for (int k = 0; k < 3; ++k) {
