@@ -115,14 +115,14 @@ def test_three_way_flags_agree_with_fcl(name):
     assert {FREE, HIT, OUTSIDE} <= seen
 
 
-def fcl_check(obs, world, a, b, step):
+def fcl_check(obs, world, a, b, step, start_valid=False):
     """The compiled motion check with FCL answering its pending poses (also used by
     tests/test_compiled_fastpaths.py)."""
     table, work = fcl_table(), workspace()
     counter = np.zeros(1, np.int64)
     while True:
         table.n[1] = 0
-        ok = motion_check(obs, a, b, R, step, table, counter, work)
+        ok = motion_check(obs, a, b, R, step, table, counter, work, start_valid)
         if ok != PENDING:
             return ok
         for pose in table.pending[:table.n[1]].copy():

@@ -23,6 +23,8 @@ from rs_ompl.compiled.footprint import (
     INVALID,
     MIXED,
     OUTSIDE,
+    PENDING,
+    UNSURE,
     VALID,
     VOXEL_FREE,
     fast_flag,
@@ -190,3 +192,90 @@ def test_planar_is_hypot_within_rounding():
         assert planar(dx, dy) == pytest.approx(math.hypot(dx, dy), rel=1e-15)
     assert planar(1e200, -1e200) == math.hypot(1e200, 1e200)
     assert planar(0.0, 0.0) == 0.0
+
+
+def _clustered(rng, centres, n, spread):
+    poses = np.vstack([np.column_stack([cx + rng.uniform(-spread, spread, n),
+                                        cy + rng.uniform(-spread, spread, n),
+                                        rng.uniform(-math.pi, math.pi, n)])
+                       for cx, cy in centres])
+    poses[n // 2:n // 2 + 5] = poses[:5]  # exact duplicates: ties
+    return poses
+
+
+@pytest.mark.parametrize("centres", [[(4.0, 4.0)], [(4.0, 25.0), (50.0, 6.0)], [(30.0, 15.0)]])
+def test_nearest_skips_the_empty_rings_and_still_equals_brute_force(centres):
+    """A tree in one or two clusters of a large grid (as one stuck in a slot): the nearest
+    search starts at the ring that meets the box of occupied cells and stops at the one that
+    covers it; queries everywhere (beside, inside and across the box, the far corners) get
+    brute force's vertex and distance, ties in index order. The box is the occupied cells'."""
+    from test_compiled import _brute, _tree
+
+    from rs_ompl.compiled.index import OCC_I_HI, OCC_I_LO, OCC_K_HI, OCC_K_LO, cell_xy, nearest
+
+    rng = np.random.default_rng(5)
+    bounds = (0.0, 60.0, 0.0, 30.0)
+    poses = _clustered(rng, centres, 40, 2.5)
+    spread = np.column_stack([rng.uniform(0.0, 60.0, 120), rng.uniform(0.0, 30.0, 120),
+                              rng.uniform(-math.pi, math.pi, 120)])
+    queries = np.vstack([spread, poses[:20] + rng.normal(0.0, 0.3, (20, 3)),
+                         [(0.0, 0.0, 0.0), (60.0, 30.0, 3.0), (0.0, 30.0, -3.0),
+                          (60.0, 0.0, 1.0)]])
+    queries[:, 2] = np.remainder(queries[:, 2] + math.pi, 2 * math.pi) - math.pi
+    for cell in (1.5, 4.0):
+        tree = _tree(poses, bounds, cell)
+        cells = np.array([cell_xy(tree.grid, *p[:2]) for p in poses])
+        assert tuple(tree.grid[[OCC_I_LO, OCC_I_HI, OCC_K_LO, OCC_K_HI]]) == (
+            cells[:, 0].min(), cells[:, 0].max(), cells[:, 1].min(), cells[:, 1].max())
+        count = np.zeros(1, np.int64)
+        for q in queries:
+            assert nearest(tree.grid, tree.cell_head, tree.cell_next, tree.poses, q, R,
+                           tree.cand, tree.cand_lb, count) == _brute(poses, q)
+    empty = _tree(poses[:0], bounds, 1.5)
+    assert nearest(empty.grid, empty.cell_head, empty.cell_next, empty.poses, queries[0], R,
+                   empty.cand, empty.cand_lb, count) == (-1, math.inf)
+
+
+def test_each_tree_keeps_its_own_occupied_box():
+    """The core's grid is copied into each tree: a cleared tree starts with an empty box."""
+    from rs_ompl.compiled.core import RRTstarCore, RRTstarSettings
+    from rs_ompl.compiled.index import OCC_I_HI
+
+    _, world, obs = _scene_world("parallel-parking")
+    core = RRTstarCore(obs, world.scene.bounds, R, 0.05, RRTstarSettings(range=4.5))
+    core.add_start(world.scene.start)
+    assert core.tree.grid[OCC_I_HI] >= 0
+    core.clear()
+    assert core.tree.grid[OCC_I_HI] == -1
+
+
+@pytest.mark.parametrize("name", ["parallel-parking", "garage-entrance"])
+def test_a_motion_from_a_valid_start_skips_only_the_start(name):
+    """``start_valid``: the same answers (FCL answering, garage-entrance's mesh included) on
+    motions from valid poses, one pose fewer tested; a motion of one row (its start is its
+    end) is still tested."""
+    scene, world, obs = _scene_world(name)
+    rng = np.random.default_rng(4)
+    poses = _random_poses(scene, 3000, 4)
+    poses = poses[world.poses_valid(poses)][:300]
+    table, work, step = fcl_table(), workspace(), 0.05
+    answers = set()
+    for a, b in zip(poses[::2], poses[1::2], strict=True):
+        b = a + rng.uniform(0.02, 0.6) * (b - a)
+        b[2] = math.remainder(b[2], 2 * math.pi)
+        ok = fcl_check(obs, world, a, b, step)
+        assert fcl_check(obs, world, a, b, step, True) == ok
+        answers.add(ok)
+        seen = []
+        for start_valid in (False, True):
+            counter = np.zeros(1, np.int64)
+            table.n[:] = 0
+            seen.append((motion_check(obs, a, b, R, step, table, counter, work, start_valid),
+                         int(counter[0])))
+        if seen[0][0] != PENDING and seen[1][0] != PENDING:
+            assert seen[1] == (seen[0][0], seen[0][1] - 1)
+    assert answers == {VALID, INVALID}
+    bad = next(p for p in _random_poses(scene, 4000, 9) if not world.is_valid(p)
+               and fast_flag(obs, *p) != UNSURE)
+    assert motion_check(obs, bad, bad, R, step, table, np.zeros(1, np.int64), work,
+                        True) == INVALID

@@ -337,20 +337,23 @@ def workspace() -> Workspace:
 
 
 @kjit
-def motion_check(obs, a, b, radius, step, table, counter, work):
+def motion_check(obs, a, b, radius, step, table, counter, work, start_valid=False):
     """``VALID``, ``INVALID`` or ``PENDING`` for the shortest curve from pose ``a`` to ``b``
     sampled every ``step`` metres or less (the motion validator's rows, both ends included;
     see the module docstring); ``counter[0]`` counts the poses tested. ``PENDING``: no pose
-    is invalid, but some wait for FCL (in ``table.pending``). ``work``: a :class:`Workspace`."""
+    is invalid, but some wait for FCL (in ``table.pending``). ``work``: a :class:`Workspace`.
+    ``start_valid``: ``a`` is known valid (a vertex of the caller's tree), so its row is not
+    tested (the answer is the same: a valid pose never makes a motion invalid; the test, or
+    the FCL call it may need, is saved)."""
     count = curve_word(a[0], a[1], a[2], b[0], b[1], b[2], radius, work.steer, work.gear,
                        work.seg)
     if count == 0:  # outside the solver's domain: no curve to drive
         return INVALID
-    return word_check(obs, a, b, radius, step, table, counter, work, count)
+    return word_check(obs, a, b, radius, step, table, counter, work, count, start_valid)
 
 
 @kjit
-def word_check(obs, a, b, radius, step, table, counter, work, count):
+def word_check(obs, a, b, radius, step, table, counter, work, count, start_valid=False):
     """:func:`motion_check` of the curve from ``a`` to ``b`` made of the first ``count``
     segments of ``work.steer``, ``work.gear``, ``work.seg`` (metres) (e.g. the weighted
     steering's word, :mod:`rs_ompl.compiled.curve_check`)."""
@@ -366,8 +369,9 @@ def word_check(obs, a, b, radius, step, table, counter, work, count):
     x0, y0, inv, nx, ny, bins = g[GX], g[GY], g[GINV], int(g[GNX]), int(g[GNY]), int(g[GBINS])
     waiting = False
     stride = 16
+    skip = 16 if start_valid and rows > 1 else 0  # row 0 (a itself) tested first, or never
     while stride >= 1:
-        for r in range(0 if stride == 16 else stride, rows, 16 if stride == 16 else 2 * stride):
+        for r in range(skip if stride == 16 else stride, rows, 16 if stride == 16 else 2 * stride):
             counter[0] += 1
             if r == rows - 1:
                 px, py, ph = b[0], b[1], wrap_angle(b[2])

@@ -35,15 +35,20 @@ BOUND_SLACK = 1e-12
 GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 HEADING_BINS = 8
 BIN_WIDTH = 2.0 * math.pi / HEADING_BINS
+# where the grid array keeps the box of occupied cells (see grid_of)
+OCC_I_LO, OCC_I_HI, OCC_K_LO, OCC_K_HI = 5, 6, 7, 8
 
 
 def grid_of(bounds, cell: float) -> np.ndarray:
-    """The grid ``(x0, y0, 1 / cell, nx, ny)`` over ``bounds`` ``(xmin, xmax, ymin, ymax)``
-    (its lists: ``nx * ny * HEADING_BINS``)."""
+    """The grid ``(x0, y0, 1 / cell, nx, ny, i_lo, i_hi, k_lo, k_hi)`` over ``bounds``
+    ``(xmin, xmax, ymin, ymax)`` (its lists: ``nx * ny * HEADING_BINS``); the last four are
+    the box of the cells holding a vertex (empty: ``nx, -1, ny, -1``), grown by
+    :func:`insert`, so that the nearest search visits no ring of empty cells around it. Each
+    tree gets its own copy (:func:`rs_ompl.compiled.kernel.new_tree`)."""
     xmin, xmax, ymin, ymax = (float(v) for v in bounds)
     nx = max(1, math.ceil((xmax - xmin) / cell))
     ny = max(1, math.ceil((ymax - ymin) / cell))
-    return np.array([xmin, ymin, 1.0 / cell, nx, ny])
+    return np.array([xmin, ymin, 1.0 / cell, nx, ny, nx, -1, ny, -1], dtype=float)
 
 
 def lists_of(grid: np.ndarray) -> int:
@@ -154,6 +159,8 @@ def insert(grid, head, nxt, poses, v):
     c = (k * int(grid[3]) + i) * HEADING_BINS + heading_bin(poses[v, 2])
     nxt[v] = head[c]
     head[c] = v
+    grid[OCC_I_LO], grid[OCC_I_HI] = min(grid[OCC_I_LO], i), max(grid[OCC_I_HI], i)
+    grid[OCC_K_LO], grid[OCC_K_HI] = min(grid[OCC_K_LO], k), max(grid[OCC_K_HI], k)
 
 
 @kjit
@@ -180,22 +187,31 @@ def nearest_k(grid, head, nxt, poses, q, radius, k, out, dist, cand, cand_lb, co
     if k <= 0:
         return 0
     found, bound = 0, math.inf
-    nx, ny = int(grid[3]), int(grid[4])
+    nx = int(grid[3])
+    i_lo, i_hi = int(grid[OCC_I_LO]), int(grid[OCC_I_HI])
+    k_lo, k_hi = int(grid[OCC_K_LO]), int(grid[OCC_K_HI])
+    if i_hi < 0:
+        return 0
     qi, qk = cell_xy(grid, q[0], q[1])
     cell = 1.0 / grid[2]
     gaps = np.empty(HEADING_BINS)
     bin_gaps(q[2], radius, gaps)
     cq, sq, reach = math.cos(q[2]), math.sin(q[2]), math.inf
-    for ring in range(max(nx, ny)):
+    # rings nearer than the occupied box or beyond its far side hold no vertex: skipped, and
+    # so are the cells of a ring outside it (the rest visited in the same order)
+    first = max(i_lo - qi, qi - i_hi, k_lo - qk, qk - k_hi, 0)
+    last = max(qi - i_lo, i_hi - qi, qk - k_lo, k_hi - qk)
+    for ring in range(first, last + 1):
         if ring > 0 and (ring - 1) * cell * (1.0 - BOUND_SLACK) > bound:
             break
         m = 0
-        for kk in range(qk - ring, qk + ring + 1):
-            if kk < 0 or kk >= ny:
-                continue
-            step = 1 if (ring == 0 or kk == qk - ring or kk == qk + ring) else 2 * ring
-            for i in range(qi - ring, qi + ring + 1, step):
-                if i < 0 or i >= nx or cell_gap(grid, i, kk, q[0], q[1]) > bound:
+        for kk in range(max(qk - ring, k_lo), min(qk + ring, k_hi) + 1):
+            if ring == 0 or kk == qk - ring or kk == qk + ring:  # the ring's edge rows
+                i_from, i_to, step = max(qi - ring, i_lo), min(qi + ring, i_hi), 1
+            else:  # its two sides
+                i_from, i_to, step = qi - ring, qi + ring, 2 * ring
+            for i in range(i_from, i_to + 1, step):
+                if i < i_lo or i > i_hi or cell_gap(grid, i, kk, q[0], q[1]) > bound:
                     continue
                 for h in range(HEADING_BINS):
                     if gaps[h] <= bound:

@@ -20,6 +20,10 @@ vertex is lower, when its motion is valid (answers of the parent search reused),
 costs below it; then the goal test (distance to a goal state below its threshold) and the
 best solution.
 
+Every motion checked starts at a valid pose (a vertex, or the new vertex, the end of a valid
+motion), which is not tested again (``motion_check(..., start_valid=True)``: the same answers,
+a pose test and at times an FCL call fewer).
+
 One difference in order, none in result: every motion check an iteration may need is done
 before the tree changes (the rewiring candidates are checked up front, a superset of those
 OMPL checks, because costs only fall during rewiring), so an iteration can stop for FCL's
@@ -107,7 +111,7 @@ def new_tree(capacity: int, grid: np.ndarray, seed: int) -> Tree:
                 gear_last=np.zeros(capacity, np.int64), child=links(), sib_next=links(),
                 sib_prev=links(),
                 in_goal=np.zeros(capacity, np.bool_), cell_next=links(),
-                cell_head=np.full(lists_of(grid), -1, np.int64), grid=grid,
+                cell_head=np.full(lists_of(grid), -1, np.int64), grid=grid.copy(),
                 goal_list=np.zeros(capacity, np.int64), ints=ints,
                 reals=np.array([math.inf, math.inf]),
                 rng=np.array([seed % 2**64], dtype=np.uint64),
@@ -237,7 +241,7 @@ def _choose_parent(t, p, obs, table, k, nv, d_new):
         if v != nv:
             t.ints[CHECKS] += 1
             ok = motion_check(obs, t.poses[v], new, p[RADIUS], p[STEP], table,
-                              t.ints[POSES:POSES + 1], t.work)
+                              t.ints[POSES:POSES + 1], t.work, True)
             if ok == PENDING:
                 return -2, 0.0, 0.0, 0, 0
         if ok == VALID:
@@ -259,7 +263,7 @@ def _check_rewires(t, p, obs, table, k, parent, new_cost, gl):
         if v != parent and t.valid[i] == 0 and through < t.cost[v]:
             t.ints[CHECKS] += 1
             ok = motion_check(obs, t.new, t.poses[v], p[RADIUS], p[STEP], table,
-                              t.ints[POSES:POSES + 1], t.work)
+                              t.ints[POSES:POSES + 1], t.work, True)
             if ok == PENDING:
                 return False
             t.valid[i] = -1 if ok == INVALID else 1
@@ -360,7 +364,7 @@ def run_chunk(t, p, obs, bounds, goals, table, iterations):
             t.new[0], t.new[1], t.new[2] = q[0], q[1], q[2]
         t.ints[CHECKS] += 1
         ok = motion_check(obs, t.poses[nv], t.new, p[RADIUS], p[STEP], table,
-                          t.ints[POSES:POSES + 1], t.work)
+                          t.ints[POSES:POSES + 1], t.work, True)  # from a vertex
         parent, k, new_cost, inc, g0, gl = -1, 0, 0.0, 0.0, 0, 0
         if ok == VALID:
             card = t.ints[N] + 1.0

@@ -74,7 +74,7 @@ def new_roadmap(capacity: int, edges: int, grid: np.ndarray, seed: int) -> Roadm
                    is_goal=np.zeros(capacity, np.bool_), adj_head=links(capacity),
                    half_to=links(2 * edges), half_next=links(2 * edges),
                    weight=np.zeros(edges), cell_next=links(capacity),
-                   cell_head=np.full(lists_of(grid), -1, np.int64), grid=grid,
+                   cell_head=np.full(lists_of(grid), -1, np.int64), grid=grid.copy(),
                    ints=np.zeros(9, np.int64), rng=np.array([seed % 2**64], dtype=np.uint64),
                    nbh=np.zeros(capacity, np.int64), nbh_d=np.zeros(capacity),
                    valid=np.zeros(capacity, np.bool_), cand=np.zeros(capacity, np.int64),
