@@ -53,6 +53,8 @@ from .jitkey import kjit
 
 FREE, OUTSIDE, HIT, UNSURE = 0, 1, 2, 3
 INVALID, VALID, PENDING = 0, 1, 2
+# word_check's count for "solve the shortest word first"
+SOLVE = -1
 # A piece overlapping the footprint by at least this much (metres) on every separating axis
 # is a collision without asking FCL: its convex-box tests (GJK) have tolerances of ~1e-6 m,
 # far below this; tests/test_compiled.py checks HIT against FCL on poses around obstacles.
@@ -345,19 +347,21 @@ def motion_check(obs, a, b, radius, step, table, counter, work, start_valid=Fals
     ``start_valid``: ``a`` is known valid (a vertex of the caller's tree), so its row is not
     tested (the answer is the same: a valid pose never makes a motion invalid; the test, or
     the FCL call it may need, is saved)."""
-    count = curve_word(a[0], a[1], a[2], b[0], b[1], b[2], radius, work.steer, work.gear,
-                       work.seg)
-    if count == 0:  # outside the solver's domain: no curve to drive
-        return INVALID
-    return word_check(obs, a, b, radius, step, table, counter, work, count, start_valid)
+    return word_check(obs, a, b, radius, step, table, counter, work, SOLVE, start_valid)
 
 
 @kjit
 def word_check(obs, a, b, radius, step, table, counter, work, count, start_valid=False):
     """:func:`motion_check` of the curve from ``a`` to ``b`` made of the first ``count``
     segments of ``work.steer``, ``work.gear``, ``work.seg`` (metres) (e.g. the weighted
-    steering's word, :mod:`rs_ompl.compiled.curve_check`)."""
+    steering's word, :mod:`rs_ompl.compiled.curve_check`), or of the shortest curve, solved
+    here, when ``count`` is ``SOLVE`` (the planner's kernels call this directly: a call
+    taking :class:`Obstacles` costs reference counts of its every array)."""
     steer, gear, seg, knots, last = work.steer, work.gear, work.seg, work.knots, work.last
+    if count == SOLVE:
+        count = curve_word(a[0], a[1], a[2], b[0], b[1], b[2], radius, steer, gear, seg)
+        if count == 0:  # outside the solver's domain: no curve to drive
+            return INVALID
     last[0] = 0
     x, y, h = a[0], a[1], wrap_angle(a[2])
     for i in range(count):

@@ -21,7 +21,7 @@ costs below it; then the goal test (distance to a goal state below its threshold
 best solution.
 
 Every motion checked starts at a valid pose (a vertex, or the new vertex, the end of a valid
-motion), which is not tested again (``motion_check(..., start_valid=True)``: the same answers,
+motion), which is not tested again (``word_check(..., start_valid=True)``: the same answers,
 a pose test and at times an FCL call fewer).
 
 One difference in order, none in result: every motion check an iteration may need is done
@@ -40,7 +40,7 @@ import numpy as np
 from ..rs.angles import wrap_angle
 from ..rs.geometric import distance_one
 from ..rs.sampling import curve_pose_kernel
-from .footprint import INVALID, PENDING, VALID, Workspace, motion_check, workspace
+from .footprint import INVALID, PENDING, SOLVE, VALID, Workspace, word_check, workspace
 from .index import insert, lists_of, lower_bound, near, nearest, next_uniform
 from .jitkey import kjit
 from .pricing import edge_costs, junction, price_neighbours, rewired_cost
@@ -240,8 +240,8 @@ def _choose_parent(t, p, obs, table, k, nv, d_new):
         ok = VALID
         if v != nv:
             t.ints[CHECKS] += 1
-            ok = motion_check(obs, t.poses[v], new, p[RADIUS], p[STEP], table,
-                              t.ints[POSES:POSES + 1], t.work, True)
+            ok = word_check(obs, t.poses[v], new, p[RADIUS], p[STEP], table,
+                            t.ints[POSES:POSES + 1], t.work, SOLVE, True)
             if ok == PENDING:
                 return -2, 0.0, 0.0, 0, 0
         if ok == VALID:
@@ -262,8 +262,8 @@ def _check_rewires(t, p, obs, table, k, parent, new_cost, gl):
         through = new_cost + junction(p[CUSP], gl, -t.nbh_gl[i]) + t.nbh_out[i]
         if v != parent and t.valid[i] == 0 and through < t.cost[v]:
             t.ints[CHECKS] += 1
-            ok = motion_check(obs, t.new, t.poses[v], p[RADIUS], p[STEP], table,
-                              t.ints[POSES:POSES + 1], t.work, True)
+            ok = word_check(obs, t.new, t.poses[v], p[RADIUS], p[STEP], table,
+                            t.ints[POSES:POSES + 1], t.work, SOLVE, True)
             if ok == PENDING:
                 return False
             t.valid[i] = -1 if ok == INVALID else 1
@@ -354,19 +354,21 @@ def run_chunk(t, p, obs, bounds, goals, table, iterations):
         q = t.sample
         nv, d = nearest(t.grid, t.cell_head, t.cell_next, t.poses, q, p[RADIUS], t.cand,
                         t.cand_lb, t.ints[SOLVES:SOLVES + 1])
-        if d > p[RANGE]:
+        steered = d > p[RANGE]
+        if steered:
             x, y, h = curve_pose_kernel(t.poses[nv, 0], t.poses[nv, 1], t.poses[nv, 2], q[0],
                                         q[1], q[2], p[RADIUS], p[RANGE])
             t.new[0], t.new[1], t.new[2] = x, y, h
-            d = distance_one(t.poses[nv, 0], t.poses[nv, 1], t.poses[nv, 2], x, y, h,
-                             p[RADIUS], True)
         else:
             t.new[0], t.new[1], t.new[2] = q[0], q[1], q[2]
         t.ints[CHECKS] += 1
-        ok = motion_check(obs, t.poses[nv], t.new, p[RADIUS], p[STEP], table,
-                          t.ints[POSES:POSES + 1], t.work, True)  # from a vertex
+        ok = word_check(obs, t.poses[nv], t.new, p[RADIUS], p[STEP], table,
+                        t.ints[POSES:POSES + 1], t.work, SOLVE, True)  # from a vertex
         parent, k, new_cost, inc, g0, gl = -1, 0, 0.0, 0.0, 0, 0
         if ok == VALID:
+            if steered:  # the length of the steered motion, needed only when it is valid
+                d = distance_one(t.poses[nv, 0], t.poses[nv, 1], t.poses[nv, 2], t.new[0],
+                                 t.new[1], t.new[2], p[RADIUS], True)
             card = t.ints[N] + 1.0
             r = min(p[RANGE], p[R_RRT] * (math.log(card) / card) ** p[INV_DIM])
             k = near(t.grid, t.cell_head, t.cell_next, t.poses, t.new, p[RADIUS], r, t.nbh,
