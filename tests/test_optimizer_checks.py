@@ -60,6 +60,9 @@ def test_goal_heuristic_is_consistent_and_knows_cusps(cost):
     steering = Steering(1.5, cost)
     graph = build_graph(nodes, steering, 6.0, len(nodes) - 1)
     h, c = graph.heuristic, graph.cost
+    from rs_ompl.planning.optimize import goal_heuristic  # noqa: PLC0415
+
+    assert np.array_equal(h, goal_heuristic(nodes, len(nodes) - 1, steering))  # own solves
     assert np.all(h[-1] == 0.0)
     for g in range(len(GEARS)):
         i, j = np.nonzero(np.isfinite(c[g]))
@@ -111,8 +114,36 @@ def test_escape_rounds_run_while_time_is_left_until_enough_gain_nothing():
     assert ESCAPES > 0 and out.rounds == 1 + ESCAPES
 
 
+def test_no_round_is_begun_that_the_time_left_cannot_hold(monkeypatch):
+    """With each round taking 1 s (a clock that the per-round validity call advances) and
+    3.5 s to the deadline: the local round and two escape rounds, not a third that would end
+    after the deadline."""
+    import rs_ompl.planning.optimize as opt  # noqa: PLC0415
+    from rs_ompl.planning.edges import EdgeCheck, SampledCheck  # noqa: PLC0415
+    from rs_ompl.rs.solver import shortest_path  # noqa: PLC0415
+
+    clock = [0.0]
+
+    class Clock:
+        @staticmethod
+        def perf_counter():
+            return clock[0]
+
+    def valid(poses):  # called once a round, for its perturbed nodes
+        clock[0] += 1.0
+        return np.ones(len(poses), bool)
+
+    monkeypatch.setattr(opt, "time", Clock)
+    paths = [shortest_path((0.0, 0.0, 0.0), (6.0, 0.0, 0.0), 1.0)]
+    out = opt.optimize(paths, Steering(1.0, Cost(1.0, 3.0)),
+                       EdgeCheck((SampledCheck(lambda p: False, 0.05),)), valid, 3.5,
+                       opt.OptimizeSettings())
+    assert opt.ESCAPES >= 3 and out.rounds == 3
+    assert clock[0] <= 3.5
+
+
 def test_the_optimizer_gets_the_finer_check_when_the_stage_did_not_run(monkeypatch):
-    """plan() hands the optimizer the tight-end stage's 1 cm world also where the stage did not
+    """plan() hands the optimizer the tight-end stage's finer world (5 mm padding) also where the stage did not
     run (a 3-cusp three-point turn passes nearer the kerbs than the planner's 5 cm padding)."""
     import rs_ompl.planning.facade as facade  # noqa: PLC0415
     from rs_ompl.planning import plan  # noqa: PLC0415

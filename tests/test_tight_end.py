@@ -308,6 +308,8 @@ def test_tpcap_case7_both_spaces():
         assert result.solved, (space, result.reason)
         assert result.stats["iterations"] == 1500
         assert _independent_check(result, TPCAP7) is None
+        if space == "geometric":  # the lattice reference at 5 mm: 17 cusps (cusp_reference.json)
+            assert result.cusps <= 18, result.cusps
 
 
 def test_cli_prints_the_stage_and_exit_codes(tmp_path, capsys):

@@ -117,20 +117,26 @@ def build_graph(nodes: np.ndarray, steering: Steering, reach: float, target: int
         c, _, end = steering.batch(nodes[i[near]], nodes[j[near]], gear)
         cost[g, i[near], j[near]] = np.where(np.isfinite(c), c, np.inf)
         last[g, i[near], j[near]] = _gear_index(end)
-    heuristic = goal_heuristic(nodes, target, steering)
+    # with GOAL_SHOTS the target's column already holds every node's curve to it
+    heuristic = goal_heuristic(nodes, target, steering, cost[:, :, target] if GOAL_SHOTS else None)
     return EdgeGraph(nodes, cost, last, heuristic, np.zeros(cost.shape, np.bool_))
 
 
-def goal_heuristic(nodes: np.ndarray, target: int, steering: Steering) -> np.ndarray:
+def goal_heuristic(nodes: np.ndarray, target: int, steering: Steering,
+                   to_target: np.ndarray | None = None) -> np.ndarray:
     """``h[i, g]``: the weighted cost of the obstacle-free curve from node i, arrived at in
-    gear index g, to the target (metres of cost), a hair below (1e-9 relative, for rounding).
+    gear index g, to the target (metres of cost), a hair below (1e-9 relative, for rounding);
+    ``to_target`` ``(2, N)``: those curves' costs when already computed (0 at the target).
 
     The weighted steering is optimal among all curves, so no chain from i in gear g costs less
     (admissible), and ``h[i, g] <= cost of edge i -> j + h[j, arrival gear]`` (consistent): a
     lower bound that knows the cusps a node's pose and gear force, where the shortest length
     to the target (this heuristic's predecessor) knows none."""
-    goal = np.broadcast_to(nodes[target], nodes.shape).copy()
-    h = np.column_stack([steering.batch(nodes, goal, gear)[0] for gear in GEARS])
+    if to_target is None:
+        goal = np.broadcast_to(nodes[target], nodes.shape).copy()
+        to_target = np.stack([steering.batch(nodes, goal, gear)[0] for gear in GEARS])
+    h = np.array(to_target, dtype=float).T
+    h[target] = 0.0
     return h * (1.0 - 1e-9)
 
 
@@ -258,17 +264,21 @@ class _Search:
     best_cost: float
     rounds: int = 0
     memo: dict = field(default_factory=dict)
+    last_round: float = 0.0  # seconds the last round took
 
     def improve(self, settings: OptimizeSettings, rounds: int, extra=None) -> float:
         """Up to ``rounds`` rounds with ``settings`` (and ``extra`` nodes) while each gains at
-        least ``min_gain``; the cost gained."""
+        least ``min_gain``; the cost gained. A round is not begun when less time is left than
+        the last one took (its graph is built before the deadline is looked at again)."""
         total = 0.0
         for _ in range(rounds):
-            if not self.best or time.perf_counter() >= self.deadline:
+            start = time.perf_counter()
+            if not self.best or self.deadline - start <= self.last_round:
                 break
             self.rounds += 1
             found = _round(self.best, self.steering, self.check, self.valid, self.deadline,
                            settings, self.rng, self.memo, extra)
+            self.last_round = time.perf_counter() - start
             if found is None:
                 break
             gained = self.best_cost - chain_cost(found, self.steering.cost)
@@ -305,7 +315,7 @@ def optimize(paths: list[Path], steering: Steering, check: EdgeCheck,
     wider = replace(settings, sigma_xy=ESCAPE_SCALE * settings.sigma_xy,
                     sigma_yaw=ESCAPE_SCALE * settings.sigma_yaw)
     misses = 0
-    while misses < ESCAPES and run.best and time.perf_counter() < deadline:
+    while misses < ESCAPES and run.best and deadline - time.perf_counter() > run.last_round:
         if run.improve(wider, 1, extra) >= min_gain:
             run.improve(settings, settings.max_rounds)
             misses = 0

@@ -10,11 +10,14 @@ from dataclasses import dataclass
 # The tight-end stage may use at most this share of the time limit, and checks its manoeuvres
 # at this resolution (metres of body motion between checked footprints, padding half of it):
 # the ways out of the tightest slots pass closer to the walls than the planner's padding.
+# TPCAP Case 7 (0.49 m of slack in its slot), RRT* 10 s seed 1: 2 cm (1 cm padding) gives 21
+# cusps (19 with the finest grid below), 1 cm (5 mm padding) gives 17, the lattice reference's
+# fewest at 5 mm (docs/reports/2026-12-17-parking-grade-10s.md, "The stage at 5 mm").
 STAGE_SHARE = 0.6
 # Before the stage, the planner tries alone for this share of the time limit; the stage runs
 # only when that finds no exact solution (easy scenes never pay for it).
 PROBE_SHARE = 0.1
-STAGE_RESOLUTION = 0.02
+STAGE_RESOLUTION = 0.01
 # The room test of the stage also asks that at least StageSettings.min_free_extensions of the
 # planner's extensions towards this many fixed random states be free (manoeuvres.free_extensions)
 EXTENSION_TARGETS = 64
@@ -61,7 +64,8 @@ class StageSettings:
     cell: float = 0.05
     cells: tuple[tuple[float, float], ...] = ((0.1, math.radians(3.0)),
                                               (0.05, math.radians(1.5)),
-                                              (0.04, math.radians(1.0)))
+                                              (0.04, math.radians(1.0)),
+                                              (0.02, math.radians(0.5)))
     yaw_cell: float = math.radians(1.0)
     shot_reach: float = 15.0
     max_shots: int = 300
