@@ -315,7 +315,7 @@ def optimize(paths: list[Path], steering: Steering, check: EdgeCheck,
     wider = replace(settings, sigma_xy=ESCAPE_SCALE * settings.sigma_xy,
                     sigma_yaw=ESCAPE_SCALE * settings.sigma_yaw)
     misses = 0
-    while misses < ESCAPES and run.best and deadline - time.perf_counter() > run.last_round:
+    while misses < ESCAPES and run.best and time.perf_counter() < deadline:
         if run.improve(wider, 1, extra) >= min_gain:
             run.improve(settings, settings.max_rounds)
             misses = 0
