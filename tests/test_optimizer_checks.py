@@ -115,9 +115,9 @@ def test_escape_rounds_run_while_time_is_left_until_enough_gain_nothing():
 
 
 def test_no_round_is_begun_that_the_time_left_cannot_hold(monkeypatch):
-    """With each round taking 1 s (a clock that the per-round validity call advances) and
-    3.5 s to the deadline: the local round and two escape rounds, not a third that would end
-    after the deadline."""
+    """With each round's graph taking 1 s (a clock that the per-round validity call of its
+    nodes advances) and 3.5 s to the deadline: the local round and two escape rounds, not a
+    third whose graph would be built past the deadline."""
     import rs_ompl.planning.optimize as opt  # noqa: PLC0415
     from rs_ompl.planning.edges import EdgeCheck, SampledCheck  # noqa: PLC0415
     from rs_ompl.rs.solver import shortest_path  # noqa: PLC0415
@@ -143,8 +143,9 @@ def test_no_round_is_begun_that_the_time_left_cannot_hold(monkeypatch):
 
 
 def test_the_optimizer_gets_the_finer_check_when_the_stage_did_not_run(monkeypatch):
-    """plan() hands the optimizer the tight-end stage's finer world (5 mm padding) also where the stage did not
-    run (a 3-cusp three-point turn passes nearer the kerbs than the planner's 5 cm padding)."""
+    """plan() hands the optimizer the tight-end stage's finer world (5 mm padding) also where
+    the stage did not run (a 3-cusp three-point turn passes nearer the kerbs than the
+    planner's 5 cm padding)."""
     import rs_ompl.planning.facade as facade  # noqa: PLC0415
     from rs_ompl.planning import plan  # noqa: PLC0415
     from rs_ompl.planning.stage_settings import STAGE_RESOLUTION  # noqa: PLC0415

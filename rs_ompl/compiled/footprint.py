@@ -48,7 +48,7 @@ from ..rs.angles import wrap_angle
 from ..rs.path import advance_jit, row_offset, segment_rows
 from ..rs.sampling import curve_word
 from ..world.collision import CLEAR_MARGIN
-from ..world.prefilter import boxes_meet, separated
+from ..world.prefilter import bin_boxes, boxes_meet, separated
 from .jitkey import kjit
 
 FREE, OUTSIDE, HIT, UNSURE = 0, 1, 2, 3
@@ -164,25 +164,11 @@ def obstacles(body, bounds, verts, normals, counts, boxes, mesh_boxes) -> Obstac
     delta = (cell / math.sqrt(2.0) + math.hypot(max(front, rear), half) * math.pi / HEADING_BINS
              + rounding)
     reach = (math.hypot(0.5 * (front + rear) + delta, half + delta) + CLEAR_MARGIN + rounding)
-    cells: list[list[int]] = [[] for _ in range(nx * ny)]
-    for j, box in enumerate(np.vstack([boxes, mesh_boxes])):
-        i0 = _clamp(math.floor((box[0] - reach - xmin) / cell), nx)
-        i1 = _clamp(math.floor((box[1] + reach - xmin) / cell), nx)
-        k0 = _clamp(math.floor((box[2] - reach - ymin) / cell), ny)
-        k1 = _clamp(math.floor((box[3] + reach - ymin) / cell), ny)
-        for k in range(k0, k1 + 1):
-            for i in range(i0, i1 + 1):
-                cells[k * nx + i].append(j)
-    start = np.zeros(nx * ny + 1, np.int64)
-    start[1:] = np.cumsum([len(c) for c in cells])
-    items = np.array([j for c in cells for j in c], dtype=np.int64)
+    grown = np.vstack([boxes, mesh_boxes]) + np.array([-reach, reach, -reach, reach])
+    start, items = bin_boxes(grown, np.array([xmin, ymin]), cell, nx, ny)  # cell i * ny + k
     grid = np.array([xmin, ymin, 1.0 / cell, nx, ny, HEADING_BINS, delta])
     return Obstacles(body, bounds, verts, normals, counts, boxes, mesh_boxes, solid, grid,
                      start, items, np.zeros(nx * ny * HEADING_BINS, np.uint8))
-
-
-def _clamp(i: int, n: int) -> int:
-    return min(max(i, 0), n - 1)
 
 
 @kjit
@@ -190,7 +176,7 @@ def _cell(grid, x, y):
     nx, ny = int(grid[GNX]), int(grid[GNY])
     i = min(max(int(math.floor((x - grid[GX]) * grid[GINV])), 0), nx - 1)
     k = min(max(int(math.floor((y - grid[GY]) * grid[GINV])), 0), ny - 1)
-    return k * nx + i
+    return i * ny + k  # the layout of rs_ompl.world.prefilter.bin_boxes
 
 
 @kjit

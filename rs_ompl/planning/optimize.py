@@ -135,7 +135,7 @@ def goal_heuristic(nodes: np.ndarray, target: int, steering: Steering,
     if to_target is None:
         goal = np.broadcast_to(nodes[target], nodes.shape).copy()
         to_target = np.stack([steering.batch(nodes, goal, gear)[0] for gear in GEARS])
-    h = np.array(to_target, dtype=float).T
+    h = np.array(to_target, dtype=float).T.copy()  # C order: the A* kernel's one signature
     h[target] = 0.0
     return h * (1.0 - 1e-9)
 
@@ -227,14 +227,17 @@ def _sample_nodes(paths: list[Path], settings: OptimizeSettings, valid, rng,
 
 
 def _round(best: list[Path], steering: Steering, check: EdgeCheck, valid, deadline: float,
-           settings: OptimizeSettings, rng, memo: dict, extra) -> list[Path] | None:
+           settings: OptimizeSettings, rng, memo: dict, extra) -> tuple[list[Path] | None, float]:
     """One round: the graph over nodes on and around ``best`` (and ``extra``), the input's
-    own edges in it, and its cheapest free chain (``None`` at the deadline)."""
+    own edges in it, and its cheapest free chain (``None`` at the deadline); and the seconds
+    the graph took (the part of a round that does not look at the deadline)."""
+    t0 = time.perf_counter()
     nodes, vertex = _sample_nodes(best, settings, valid, rng, extra)
     graph = build_graph(nodes, steering, settings.reach_radii * steering.radius, vertex[-1])
     for k, path in enumerate(best):  # the input's own edges: known free
         _keep_edge(graph, vertex[k], vertex[k + 1], path, steering.cost)
-    return _free_chain(graph, 0, vertex[-1], steering, check, deadline, memo)
+    built = time.perf_counter() - t0
+    return _free_chain(graph, 0, vertex[-1], steering, check, deadline, memo), built
 
 
 @dataclass(frozen=True)
@@ -264,21 +267,19 @@ class _Search:
     best_cost: float
     rounds: int = 0
     memo: dict = field(default_factory=dict)
-    last_round: float = 0.0  # seconds the last round took
+    last_build: float = 0.0  # seconds the last round's graph took
 
     def improve(self, settings: OptimizeSettings, rounds: int, extra=None) -> float:
         """Up to ``rounds`` rounds with ``settings`` (and ``extra`` nodes) while each gains at
         least ``min_gain``; the cost gained. A round is not begun when less time is left than
-        the last one took (its graph is built before the deadline is looked at again)."""
+        the last one's graph took (built before the deadline is looked at again)."""
         total = 0.0
         for _ in range(rounds):
-            start = time.perf_counter()
-            if not self.best or self.deadline - start <= self.last_round:
+            if not self.best or self.deadline - time.perf_counter() <= self.last_build:
                 break
             self.rounds += 1
-            found = _round(self.best, self.steering, self.check, self.valid, self.deadline,
-                           settings, self.rng, self.memo, extra)
-            self.last_round = time.perf_counter() - start
+            found, self.last_build = _round(self.best, self.steering, self.check, self.valid,
+                                            self.deadline, settings, self.rng, self.memo, extra)
             if found is None:
                 break
             gained = self.best_cost - chain_cost(found, self.steering.cost)

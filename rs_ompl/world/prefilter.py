@@ -76,7 +76,7 @@ def make_pieces(triangles: np.ndarray, quads: np.ndarray, mesh_boxes: np.ndarray
     nx = max(1, math.ceil((xmax - xmin) / side))
     ny = max(1, math.ceil((ymax - ymin) / side))
     origin = np.array([xmin, ymin])
-    start, items = _bin(boxes, origin, side, nx, ny)
+    start, items = bin_boxes(boxes, origin, side, nx, ny)
     return Pieces(verts, normals, counts, boxes, np.asarray(mesh_boxes, float).reshape(-1, 4),
                   origin, side, (nx, ny), start, items)
 
@@ -90,8 +90,10 @@ def _cell_range(lo, hi, origin, side, n):
 
 
 @njit(cache=True)
-def _bin(boxes, origin, side, nx, ny):
-    """CSR tables of the pieces of each cell (a piece in every cell its box overlaps)."""
+def bin_boxes(boxes, origin, side, nx, ny):
+    """CSR tables ``start (nx ny + 1,)``, ``items`` of the boxes ``(M, 4)`` (xmin, xmax, ymin,
+    ymax) of each cell of the grid at ``origin`` with ``side`` metre cells: box ``j`` is in
+    every cell ``ix * ny + iy`` it overlaps, the cells' items in box order."""
     count = np.zeros(nx * ny + 1, np.int64)
     for j in range(boxes.shape[0]):
         x0, x1 = _cell_range(boxes[j, 0], boxes[j, 1], origin[0], side, nx)
