@@ -37,14 +37,16 @@ from rs_ompl.world.scene import load_any
 R = 3.0
 
 
-def _tree(poses, bounds, cell):
+def tree_of(poses, bounds, cell):
+    """A tree of start vertices at ``poses`` on a grid of ``cell`` metres over ``bounds`` (also
+    used by tests/test_compiled_fastpaths.py)."""
     tree = K.new_tree(len(poses) + 1, grid_of(bounds, cell), 1)
     for p in poses:
         K.add_start(tree, *p)
     return tree
 
 
-def _brute(poses, q, r=None):
+def brute_neighbours(poses, q, r=None):
     d = np.array([distance_one(*p, *q, R, True) for p in poses])
     if r is None:
         return int(np.argmin(d)), float(d.min())  # argmin: the lowest index among ties
@@ -64,7 +66,7 @@ def test_neighbours_equal_brute_force(offset):
     poses[200:220] = poses[0:20]  # exact duplicates: ties
     poses[220:240] = poses[20:40] + rng.normal(0.0, 1e-9, (20, 3))
     for cell in (0.7, 1.5, 50.0):
-        tree = _tree(poses, bounds, cell)
+        tree = tree_of(poses, bounds, cell)
         queries = np.vstack([poses[rng.integers(0, 400, 30)],  # on vertices: distance 0, ties
                              poses[rng.integers(0, 400, 30)] + rng.normal(0, 0.5, (30, 3)),
                              np.column_stack([rng.uniform(bounds[0], bounds[1], 30),
@@ -76,11 +78,11 @@ def test_neighbours_equal_brute_force(offset):
         for q in queries:
             v, d = nearest(tree.grid, tree.cell_head, tree.cell_next, tree.poses, q, R,
                            tree.cand, tree.cand_lb, count)
-            assert (v, d) == _brute(poses, q)
+            assert (v, d) == brute_neighbours(poses, q)
             for r in (0.3, 2.0, 6.0):
                 n = near(tree.grid, tree.cell_head, tree.cell_next, tree.poses, q, R, r, out,
                          dist, count)
-                idx, ds = _brute(poses, q, r)
+                idx, ds = brute_neighbours(poses, q, r)
                 assert list(out[:n]) == idx
                 assert np.array_equal(dist[:n], ds)
     # the bound prunes: far fewer exact solves than vertices per query

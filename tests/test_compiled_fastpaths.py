@@ -209,7 +209,7 @@ def test_nearest_skips_the_empty_rings_and_still_equals_brute_force(centres):
     search starts at the ring that meets the box of occupied cells and stops at the one that
     covers it; queries everywhere (beside, inside and across the box, the far corners) get
     brute force's vertex and distance, ties in index order. The box is the occupied cells'."""
-    from test_compiled import _brute, _tree
+    from test_compiled import brute_neighbours, tree_of
 
     from rs_ompl.compiled.index import OCC_I_HI, OCC_I_LO, OCC_K_HI, OCC_K_LO, cell_xy, nearest
 
@@ -223,15 +223,15 @@ def test_nearest_skips_the_empty_rings_and_still_equals_brute_force(centres):
                           (60.0, 0.0, 1.0)]])
     queries[:, 2] = np.remainder(queries[:, 2] + math.pi, 2 * math.pi) - math.pi
     for cell in (1.5, 4.0):
-        tree = _tree(poses, bounds, cell)
+        tree = tree_of(poses, bounds, cell)
         cells = np.array([cell_xy(tree.grid, *p[:2]) for p in poses])
         assert tuple(tree.grid[[OCC_I_LO, OCC_I_HI, OCC_K_LO, OCC_K_HI]]) == (
             cells[:, 0].min(), cells[:, 0].max(), cells[:, 1].min(), cells[:, 1].max())
         count = np.zeros(1, np.int64)
         for q in queries:
             assert nearest(tree.grid, tree.cell_head, tree.cell_next, tree.poses, q, R,
-                           tree.cand, tree.cand_lb, count) == _brute(poses, q)
-    empty = _tree(poses[:0], bounds, 1.5)
+                           tree.cand, tree.cand_lb, count) == brute_neighbours(poses, q)
+    empty = tree_of(poses[:0], bounds, 1.5)
     assert nearest(empty.grid, empty.cell_head, empty.cell_next, empty.poses, queries[0], R,
                    empty.cand, empty.cand_lb, count) == (-1, math.inf)
 
