@@ -108,6 +108,9 @@ def _exercise() -> None:
     from .planning.optimize import Steering, tree_nodes
 
     CurveCheck(world, 0.1).free(Steering(1.0, Cost(1.0, 3.0)), a, b, 1)  # the edges' checks
+    from .compiled.curve_check import PoseCheck
+
+    PoseCheck(world).first_invalid(np.array([a, b, (10.0, 10.0, 0.0)]))  # the stage's checks
 
     tree_nodes(nodes, a, b, 1.0, np.inf)  # the wide round's choice: distances from a tuple
     from .rs.solver import PARALLEL_MIN_PAIRS

@@ -46,6 +46,43 @@ def test_compiled_curve_check_equals_the_world_on_the_samples(name):
         assert check.fcl_calls > 0
 
 
+@pytest.mark.parametrize(("name", "padding"), [("parallel-gap-1.2", 0.005),
+                                               ("garage-entrance", 0.005),
+                                               ("angled-bay-kerbs", 0.05)])
+def test_pose_check_gives_the_worlds_first_invalid_row(name, padding):
+    """The tight-end stage's compiled check: on rows of poses along short full-lock and
+    straight moves (from valid poses, poses near the ends, and poses half outside the
+    bounds, with rounding noise), the same first invalid index as the world's own."""
+    from rs_ompl.compiled.curve_check import PoseCheck  # noqa: PLC0415
+    from rs_ompl.rs.path import Path, Segment, advance  # noqa: PLC0415
+
+    scene = load_any(resolve_scene(name))
+    world = World(scene, padding=padding)
+    rows = PoseCheck(world)
+    rng = np.random.default_rng(5)
+    xmin, xmax, ymin, ymax = scene.bounds
+    r = scene.vehicle.turning_radius
+    starts = np.column_stack([rng.uniform(xmin - 1, xmax + 1, 300),
+                              rng.uniform(ymin - 1, ymax + 1, 300),
+                              rng.uniform(-math.pi, math.pi, 300)])
+    ends = np.array([scene.start, scene.goal])[rng.integers(0, 2, 300)]
+    starts[::3] = ends[::3] + rng.normal(0, [0.2, 0.2, 0.05], ends[::3].shape)
+    starts[1::7] += rng.normal(0, 1e-9, starts[1::7].shape)
+    found = []
+    for k, pose in enumerate(starts):
+        seg = Segment("LSR"[k % 3], (1, -1)[k % 2], 0.6)
+        poses = Path(tuple(pose), advance(tuple(pose), seg, 0.6, r), r, (seg,)).sample(0.01)
+        want = world.first_invalid(poses)
+        assert rows.first_invalid(poses) == want, k
+        assert rows.any_invalid(poses) == world.any_invalid(poses)
+        found.append(want)
+    found = np.array(found)
+    assert np.count_nonzero(found == -1) > 10 and np.count_nonzero(found == 0) > 10
+    assert np.count_nonzero(found > 0) > 10  # valid at first, then blocked
+    if name == "garage-entrance":
+        assert rows.fcl_calls > 0
+
+
 @pytest.mark.parametrize("cost", [Cost(1.0, 3.0), Cost(2.0, 5.0)])
 def test_goal_heuristic_is_consistent_and_knows_cusps(cost):
     """``h[i, g] <= cost of edge i -> j after gear g + h[j, arrival gear]`` on every edge of a

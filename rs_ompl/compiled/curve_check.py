@@ -29,6 +29,7 @@ from .footprint import (
     answer_pending,
     fcl_table,
     obstacles,
+    row_check,
     word_check,
     workspace,
 )
@@ -102,4 +103,52 @@ class CurveCheck:
             self.fcl_calls += calls
 
 
-__all__ = ["INVALID", "VALID", "CurveCheck", "weighted_curve_check", "world_obstacles"]
+@kjit
+def first_invalid_row(obs, poses, start, table):
+    """The first row of ``poses`` ``(N, 3)`` from ``start`` on that is invalid (its index),
+    -1 when none is, or ``-2 - k`` when row ``k`` waits for FCL (in ``table.pending``), every
+    row before it valid."""
+    for k in range(start, poses.shape[0]):
+        answer = row_check(obs, poses[k, 0], poses[k, 1], poses[k, 2], table)
+        if answer == INVALID:
+            return k
+        if answer == PENDING:
+            return -2 - k
+    return -1
+
+
+@dataclass(eq=False)
+class PoseCheck:
+    """The answers of ``world``'s :meth:`~rs_ompl.world.World.first_invalid` and
+    :meth:`~rs_ompl.world.World.any_invalid` on rows of poses, by the compiled three-way
+    footprint test, FCL only for the poses it leaves open (the tight-end stage's checks: in a
+    slot every pose is near an obstacle, where the world's pre-filter clears none)."""
+
+    world: World
+    obstacles: Obstacles = field(init=False)
+    table: FclTable = field(init=False)
+    fcl_calls: int = 0
+
+    def __post_init__(self) -> None:
+        self.obstacles = world_obstacles(self.world)
+        self.table = fcl_table()
+
+    def first_invalid(self, poses: np.ndarray) -> int:
+        """Index of the first invalid row of ``poses`` ``(N, 3)``, -1 when all are valid."""
+        poses = np.ascontiguousarray(poses, dtype=float).reshape(-1, 3)
+        self.table.n[:] = 0  # FCL's answers are kept for one row set
+        start = 0
+        while True:
+            k = first_invalid_row(self.obstacles, poses, start, self.table)
+            if k >= -1:
+                return k
+            start = -2 - k
+            self.table, calls = answer_pending(self.table, self.world.collides)
+            self.fcl_calls += calls
+
+    def any_invalid(self, poses: np.ndarray) -> bool:
+        return self.first_invalid(poses) >= 0
+
+
+__all__ = ["INVALID", "VALID", "CurveCheck", "PoseCheck", "first_invalid_row",
+           "weighted_curve_check", "world_obstacles"]

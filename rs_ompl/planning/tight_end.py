@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..compiled.curve_check import PoseCheck
 from ..rs.solver import shortest_path
 from ..world.collision import World
 from ..world.scene import Scene
@@ -143,9 +144,16 @@ def fine_check(scene: Scene, resolution: float) -> MotionCheck:
     the planner's ``resolution``, metres, if finer) in a world padded by half of it (the
     gear-aware optimizer's finer check too, whether the stage ran or not)."""
     fine = min(resolution, STAGE_RESOLUTION)
-    world = World(scene, padding=0.5 * fine)
-    return MotionCheck(world.first_invalid, world.any_invalid, path_step(scene.vehicle, fine),
-                       scene.vehicle.turning_radius, world)
+    return compiled_check(World(scene, padding=0.5 * fine), path_step(scene.vehicle, fine),
+                          scene.vehicle.turning_radius)
+
+
+def compiled_check(world: World, step: float, radius: float) -> MotionCheck:
+    """A :class:`MotionCheck` of ``world`` whose answers are the world's, by the compiled
+    footprint test (:class:`rs_ompl.compiled.curve_check.PoseCheck`: FCL only for the poses
+    it leaves open; in a tight slot the world's own pre-filter leaves every pose to FCL)."""
+    rows = PoseCheck(world)
+    return MotionCheck(rows.first_invalid, rows.any_invalid, step, radius, world)
 
 
 def run_scene_stage(scene: Scene, planning_world: World, ends, resolution: float,
@@ -155,8 +163,7 @@ def run_scene_stage(scene: Scene, planning_world: World, ends, resolution: float
     planner's, if finer) or by the planner's own check, the room test with the planner's."""
     r = scene.vehicle.turning_radius
     move = fine_check(scene, resolution)
-    room = MotionCheck(planning_world.first_invalid, planning_world.any_invalid,
-                       path_step(scene.vehicle, resolution), r)
+    room = compiled_check(planning_world, path_step(scene.vehicle, resolution), r)
     settings = StageSettings(reach=planner_params(scene)["range"],
                              time_limit=STAGE_SHARE * time_limit)
     return run_stage(ends[0], ends[1], Checks(move, room, extension_targets(scene)), settings,
