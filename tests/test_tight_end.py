@@ -301,10 +301,11 @@ def test_other_planners_use_the_stage(planner):
 @pytest.mark.skipif(not TPCAP7.is_file(), reason="../shared/tpcap not present")
 def test_tpcap_case7_both_spaces():
     # Ends by iteration count: the time limit is generous (the stage, bounded by its node and
-    # room limits, took 2-3 s on a loaded machine, against a budget of 0.6 x 120 s), so the
-    # outcome does not depend on the machine's speed (it once failed with 8 s under load).
+    # room limits, took 1.5-3 s of CPU; one run under load 8 got 6.4 s of CPU in 75 s and
+    # another stopped at 1233 of 1500 iterations with a 120 s limit), so the outcome does not
+    # depend on the machine's speed.
     for space in ("geometric", "ompl"):
-        result = plan(TPCAP7, "rrtstar", 120.0, space, seed=1, max_iterations=1500)
+        result = plan(TPCAP7, "rrtstar", 900.0, space, seed=1, max_iterations=1500)
         assert result.solved, (space, result.reason)
         assert result.stats["iterations"] == 1500
         assert _independent_check(result, TPCAP7) is None
