@@ -135,7 +135,7 @@ def goal_heuristic(nodes: np.ndarray, target: int, steering: Steering,
     if to_target is None:
         goal = np.broadcast_to(nodes[target], nodes.shape).copy()
         to_target = np.stack([steering.batch(nodes, goal, gear)[0] for gear in GEARS])
-    h = np.array(to_target, dtype=float).T.copy()  # C order: the A* kernel's one signature
+    h = np.array(np.transpose(to_target), dtype=float, order="C")  # the A* kernel's one layout
     h[target] = 0.0
     return h * (1.0 - 1e-9)
 
