@@ -46,6 +46,43 @@ def test_compiled_curve_check_equals_the_world_on_the_samples(name):
         assert check.fcl_calls > 0
 
 
+@pytest.mark.parametrize(("name", "padding"), [("parallel-gap-1.2", 0.005),
+                                               ("garage-entrance", 0.005),
+                                               ("angled-bay-kerbs", 0.05)])
+def test_pose_check_gives_the_worlds_first_invalid_row(name, padding):
+    """The tight-end stage's compiled check: on rows of poses along short full-lock and
+    straight moves (from valid poses, poses near the ends, and poses half outside the
+    bounds, with rounding noise), the same first invalid index as the world's own."""
+    from rs_ompl.compiled.curve_check import PoseCheck  # noqa: PLC0415
+    from rs_ompl.rs.path import Path, Segment, advance  # noqa: PLC0415
+
+    scene = load_any(resolve_scene(name))
+    world = World(scene, padding=padding)
+    rows = PoseCheck(world)
+    rng = np.random.default_rng(5)
+    xmin, xmax, ymin, ymax = scene.bounds
+    r = scene.vehicle.turning_radius
+    starts = np.column_stack([rng.uniform(xmin - 1, xmax + 1, 300),
+                              rng.uniform(ymin - 1, ymax + 1, 300),
+                              rng.uniform(-math.pi, math.pi, 300)])
+    ends = np.array([scene.start, scene.goal])[rng.integers(0, 2, 300)]
+    starts[::3] = ends[::3] + rng.normal(0, [0.2, 0.2, 0.05], ends[::3].shape)
+    starts[1::7] += rng.normal(0, 1e-9, starts[1::7].shape)
+    found = []
+    for k, pose in enumerate(starts):
+        seg = Segment("LSR"[k % 3], (1, -1)[k % 2], 0.6)
+        poses = Path(tuple(pose), advance(tuple(pose), seg, 0.6, r), r, (seg,)).sample(0.01)
+        want = world.first_invalid(poses)
+        assert rows.first_invalid(poses) == want, k
+        assert rows.any_invalid(poses) == world.any_invalid(poses)
+        found.append(want)
+    found = np.array(found)
+    assert np.count_nonzero(found == -1) > 10 and np.count_nonzero(found == 0) > 10
+    assert np.count_nonzero(found > 0) > 10  # valid at first, then blocked
+    if name == "garage-entrance":
+        assert rows.fcl_calls > 0
+
+
 @pytest.mark.parametrize("cost", [Cost(1.0, 3.0), Cost(2.0, 5.0)])
 def test_goal_heuristic_is_consistent_and_knows_cusps(cost):
     """``h[i, g] <= cost of edge i -> j after gear g + h[j, arrival gear]`` on every edge of a
@@ -60,6 +97,9 @@ def test_goal_heuristic_is_consistent_and_knows_cusps(cost):
     steering = Steering(1.5, cost)
     graph = build_graph(nodes, steering, 6.0, len(nodes) - 1)
     h, c = graph.heuristic, graph.cost
+    from rs_ompl.planning.optimize import goal_heuristic  # noqa: PLC0415
+
+    assert np.array_equal(h, goal_heuristic(nodes, len(nodes) - 1, steering))  # own solves
     assert np.all(h[-1] == 0.0)
     for g in range(len(GEARS)):
         i, j = np.nonzero(np.isfinite(c[g]))
@@ -111,9 +151,38 @@ def test_escape_rounds_run_while_time_is_left_until_enough_gain_nothing():
     assert ESCAPES > 0 and out.rounds == 1 + ESCAPES
 
 
+def test_no_round_is_begun_that_the_time_left_cannot_hold(monkeypatch):
+    """With each round's graph taking 1 s (a clock that the per-round validity call of its
+    nodes advances) and 3.5 s to the deadline: the local round and two escape rounds, not a
+    third whose graph would be built past the deadline."""
+    import rs_ompl.planning.optimize as opt  # noqa: PLC0415
+    from rs_ompl.planning.edges import EdgeCheck, SampledCheck  # noqa: PLC0415
+    from rs_ompl.rs.solver import shortest_path  # noqa: PLC0415
+
+    clock = [0.0]
+
+    class Clock:
+        @staticmethod
+        def perf_counter():
+            return clock[0]
+
+    def valid(poses):  # called once a round, for its perturbed nodes
+        clock[0] += 1.0
+        return np.ones(len(poses), bool)
+
+    monkeypatch.setattr(opt, "time", Clock)
+    paths = [shortest_path((0.0, 0.0, 0.0), (6.0, 0.0, 0.0), 1.0)]
+    out = opt.optimize(paths, Steering(1.0, Cost(1.0, 3.0)),
+                       EdgeCheck((SampledCheck(lambda p: False, 0.05),)), valid, 3.5,
+                       opt.OptimizeSettings())
+    assert opt.ESCAPES >= 3 and out.rounds == 3
+    assert clock[0] <= 3.5
+
+
 def test_the_optimizer_gets_the_finer_check_when_the_stage_did_not_run(monkeypatch):
-    """plan() hands the optimizer the tight-end stage's 1 cm world also where the stage did not
-    run (a 3-cusp three-point turn passes nearer the kerbs than the planner's 5 cm padding)."""
+    """plan() hands the optimizer the tight-end stage's finer world (5 mm padding) also where
+    the stage did not run (a 3-cusp three-point turn passes nearer the kerbs than the
+    planner's 5 cm padding)."""
     import rs_ompl.planning.facade as facade  # noqa: PLC0415
     from rs_ompl.planning import plan  # noqa: PLC0415
     from rs_ompl.planning.stage_settings import STAGE_RESOLUTION  # noqa: PLC0415

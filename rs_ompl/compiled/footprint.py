@@ -48,11 +48,13 @@ from ..rs.angles import wrap_angle
 from ..rs.path import advance_jit, row_offset, segment_rows
 from ..rs.sampling import curve_word
 from ..world.collision import CLEAR_MARGIN
-from ..world.prefilter import boxes_meet, separated
+from ..world.prefilter import bin_boxes, boxes_meet, separated
 from .jitkey import kjit
 
 FREE, OUTSIDE, HIT, UNSURE = 0, 1, 2, 3
 INVALID, VALID, PENDING = 0, 1, 2
+# word_check's count for "solve the shortest word first"
+SOLVE = -1
 # A piece overlapping the footprint by at least this much (metres) on every separating axis
 # is a collision without asking FCL: its convex-box tests (GJK) have tolerances of ~1e-6 m,
 # far below this; tests/test_compiled.py checks HIT against FCL on poses around obstacles.
@@ -164,25 +166,11 @@ def obstacles(body, bounds, verts, normals, counts, boxes, mesh_boxes) -> Obstac
     delta = (cell / math.sqrt(2.0) + math.hypot(max(front, rear), half) * math.pi / HEADING_BINS
              + rounding)
     reach = (math.hypot(0.5 * (front + rear) + delta, half + delta) + CLEAR_MARGIN + rounding)
-    cells: list[list[int]] = [[] for _ in range(nx * ny)]
-    for j, box in enumerate(np.vstack([boxes, mesh_boxes])):
-        i0 = _clamp(math.floor((box[0] - reach - xmin) / cell), nx)
-        i1 = _clamp(math.floor((box[1] + reach - xmin) / cell), nx)
-        k0 = _clamp(math.floor((box[2] - reach - ymin) / cell), ny)
-        k1 = _clamp(math.floor((box[3] + reach - ymin) / cell), ny)
-        for k in range(k0, k1 + 1):
-            for i in range(i0, i1 + 1):
-                cells[k * nx + i].append(j)
-    start = np.zeros(nx * ny + 1, np.int64)
-    start[1:] = np.cumsum([len(c) for c in cells])
-    items = np.array([j for c in cells for j in c], dtype=np.int64)
+    grown = np.vstack([boxes, mesh_boxes]) + np.array([-reach, reach, -reach, reach])
+    start, items = bin_boxes(grown, np.array([xmin, ymin]), cell, nx, ny)  # cell i * ny + k
     grid = np.array([xmin, ymin, 1.0 / cell, nx, ny, HEADING_BINS, delta])
     return Obstacles(body, bounds, verts, normals, counts, boxes, mesh_boxes, solid, grid,
                      start, items, np.zeros(nx * ny * HEADING_BINS, np.uint8))
-
-
-def _clamp(i: int, n: int) -> int:
-    return min(max(i, 0), n - 1)
 
 
 @kjit
@@ -190,7 +178,7 @@ def _cell(grid, x, y):
     nx, ny = int(grid[GNX]), int(grid[GNY])
     i = min(max(int(math.floor((x - grid[GX]) * grid[GINV])), 0), nx - 1)
     k = min(max(int(math.floor((y - grid[GY]) * grid[GINV])), 0), ny - 1)
-    return k * nx + i
+    return i * ny + k  # the layout of rs_ompl.world.prefilter.bin_boxes
 
 
 @kjit
@@ -337,24 +325,29 @@ def workspace() -> Workspace:
 
 
 @kjit
-def motion_check(obs, a, b, radius, step, table, counter, work):
+def motion_check(obs, a, b, radius, step, table, counter, work, start_valid=False):
     """``VALID``, ``INVALID`` or ``PENDING`` for the shortest curve from pose ``a`` to ``b``
     sampled every ``step`` metres or less (the motion validator's rows, both ends included;
     see the module docstring); ``counter[0]`` counts the poses tested. ``PENDING``: no pose
-    is invalid, but some wait for FCL (in ``table.pending``). ``work``: a :class:`Workspace`."""
-    count = curve_word(a[0], a[1], a[2], b[0], b[1], b[2], radius, work.steer, work.gear,
-                       work.seg)
-    if count == 0:  # outside the solver's domain: no curve to drive
-        return INVALID
-    return word_check(obs, a, b, radius, step, table, counter, work, count)
+    is invalid, but some wait for FCL (in ``table.pending``). ``work``: a :class:`Workspace`.
+    ``start_valid``: ``a`` is known valid (a vertex of the caller's tree), so its row is not
+    tested (the answer is the same: a valid pose never makes a motion invalid; the test, or
+    the FCL call it may need, is saved)."""
+    return word_check(obs, a, b, radius, step, table, counter, work, SOLVE, start_valid)
 
 
 @kjit
-def word_check(obs, a, b, radius, step, table, counter, work, count):
+def word_check(obs, a, b, radius, step, table, counter, work, count, start_valid=False):
     """:func:`motion_check` of the curve from ``a`` to ``b`` made of the first ``count``
     segments of ``work.steer``, ``work.gear``, ``work.seg`` (metres) (e.g. the weighted
-    steering's word, :mod:`rs_ompl.compiled.curve_check`)."""
+    steering's word, :mod:`rs_ompl.compiled.curve_check`), or of the shortest curve, solved
+    here, when ``count`` is ``SOLVE`` (the planner's kernels call this directly: a call
+    taking :class:`Obstacles` costs reference counts of its every array)."""
     steer, gear, seg, knots, last = work.steer, work.gear, work.seg, work.knots, work.last
+    if count == SOLVE:
+        count = curve_word(a[0], a[1], a[2], b[0], b[1], b[2], radius, steer, gear, seg)
+        if count == 0:  # outside the solver's domain: no curve to drive
+            return INVALID
     last[0] = 0
     x, y, h = a[0], a[1], wrap_angle(a[2])
     for i in range(count):
@@ -366,8 +359,9 @@ def word_check(obs, a, b, radius, step, table, counter, work, count):
     x0, y0, inv, nx, ny, bins = g[GX], g[GY], g[GINV], int(g[GNX]), int(g[GNY]), int(g[GBINS])
     waiting = False
     stride = 16
+    skip = 16 if start_valid and rows > 1 else 0  # row 0 (a itself) tested first, or never
     while stride >= 1:
-        for r in range(0 if stride == 16 else stride, rows, 16 if stride == 16 else 2 * stride):
+        for r in range(skip if stride == 16 else stride, rows, 16 if stride == 16 else 2 * stride):
             counter[0] += 1
             if r == rows - 1:
                 px, py, ph = b[0], b[1], wrap_angle(b[2])

@@ -117,20 +117,26 @@ def build_graph(nodes: np.ndarray, steering: Steering, reach: float, target: int
         c, _, end = steering.batch(nodes[i[near]], nodes[j[near]], gear)
         cost[g, i[near], j[near]] = np.where(np.isfinite(c), c, np.inf)
         last[g, i[near], j[near]] = _gear_index(end)
-    heuristic = goal_heuristic(nodes, target, steering)
+    # with GOAL_SHOTS the target's column already holds every node's curve to it
+    heuristic = goal_heuristic(nodes, target, steering, cost[:, :, target] if GOAL_SHOTS else None)
     return EdgeGraph(nodes, cost, last, heuristic, np.zeros(cost.shape, np.bool_))
 
 
-def goal_heuristic(nodes: np.ndarray, target: int, steering: Steering) -> np.ndarray:
+def goal_heuristic(nodes: np.ndarray, target: int, steering: Steering,
+                   to_target: np.ndarray | None = None) -> np.ndarray:
     """``h[i, g]``: the weighted cost of the obstacle-free curve from node i, arrived at in
-    gear index g, to the target (metres of cost), a hair below (1e-9 relative, for rounding).
+    gear index g, to the target (metres of cost), a hair below (1e-9 relative, for rounding);
+    ``to_target`` ``(2, N)``: those curves' costs when already computed (0 at the target).
 
     The weighted steering is optimal among all curves, so no chain from i in gear g costs less
     (admissible), and ``h[i, g] <= cost of edge i -> j + h[j, arrival gear]`` (consistent): a
     lower bound that knows the cusps a node's pose and gear force, where the shortest length
     to the target (this heuristic's predecessor) knows none."""
-    goal = np.broadcast_to(nodes[target], nodes.shape).copy()
-    h = np.column_stack([steering.batch(nodes, goal, gear)[0] for gear in GEARS])
+    if to_target is None:
+        goal = np.broadcast_to(nodes[target], nodes.shape).copy()
+        to_target = np.stack([steering.batch(nodes, goal, gear)[0] for gear in GEARS])
+    h = np.array(np.transpose(to_target), dtype=float, order="C")  # the A* kernel's one layout
+    h[target] = 0.0
     return h * (1.0 - 1e-9)
 
 
@@ -221,14 +227,17 @@ def _sample_nodes(paths: list[Path], settings: OptimizeSettings, valid, rng,
 
 
 def _round(best: list[Path], steering: Steering, check: EdgeCheck, valid, deadline: float,
-           settings: OptimizeSettings, rng, memo: dict, extra) -> list[Path] | None:
+           settings: OptimizeSettings, rng, memo: dict, extra) -> tuple[list[Path] | None, float]:
     """One round: the graph over nodes on and around ``best`` (and ``extra``), the input's
-    own edges in it, and its cheapest free chain (``None`` at the deadline)."""
+    own edges in it, and its cheapest free chain (``None`` at the deadline); and the seconds
+    the graph took (the part of a round that does not look at the deadline)."""
+    t0 = time.perf_counter()
     nodes, vertex = _sample_nodes(best, settings, valid, rng, extra)
     graph = build_graph(nodes, steering, settings.reach_radii * steering.radius, vertex[-1])
     for k, path in enumerate(best):  # the input's own edges: known free
         _keep_edge(graph, vertex[k], vertex[k + 1], path, steering.cost)
-    return _free_chain(graph, 0, vertex[-1], steering, check, deadline, memo)
+    built = time.perf_counter() - t0
+    return _free_chain(graph, 0, vertex[-1], steering, check, deadline, memo), built
 
 
 @dataclass(frozen=True)
@@ -258,17 +267,19 @@ class _Search:
     best_cost: float
     rounds: int = 0
     memo: dict = field(default_factory=dict)
+    last_build: float = 0.0  # seconds the last round's graph took
 
     def improve(self, settings: OptimizeSettings, rounds: int, extra=None) -> float:
         """Up to ``rounds`` rounds with ``settings`` (and ``extra`` nodes) while each gains at
-        least ``min_gain``; the cost gained."""
+        least ``min_gain``; the cost gained. A round is not begun when less time is left than
+        the last one's graph took (built before the deadline is looked at again)."""
         total = 0.0
         for _ in range(rounds):
-            if not self.best or time.perf_counter() >= self.deadline:
+            if not self.best or self.deadline - time.perf_counter() <= self.last_build:
                 break
             self.rounds += 1
-            found = _round(self.best, self.steering, self.check, self.valid, self.deadline,
-                           settings, self.rng, self.memo, extra)
+            found, self.last_build = _round(self.best, self.steering, self.check, self.valid,
+                                            self.deadline, settings, self.rng, self.memo, extra)
             if found is None:
                 break
             gained = self.best_cost - chain_cost(found, self.steering.cost)
