@@ -14,9 +14,12 @@ from __future__ import annotations
 import hashlib
 from pathlib import Path
 
-_FILES = ("angles.py", "domain.py", "symmetry.py", "path.py", "geometric.py", "solver.py",
-          "words.py", "weighted.py", "weighted_words.py", "weighted_cusps.py",
-          "weighted_floors.py", "metrics.py", "table3.py", "sampling.py")
+# every module of this package with compiled code (tests/test_jit_sources.py checks it), and
+# the ones whose constants it takes in (domain, words, metrics)
+KERNEL_FILES = ("angles.py", "domain.py", "symmetry.py", "path.py", "geometric.py", "solver.py",
+                "words.py", "weighted.py", "weighted_words.py", "weighted_cusps.py",
+                "weighted_floors.py", "word_summary.py", "metrics.py", "table3.py",
+                "sampling.py")
 
 
 def sources_hash(paths) -> int:
@@ -27,4 +30,4 @@ def sources_hash(paths) -> int:
     return int.from_bytes(digest.digest()[:8], "little") >> 1
 
 
-KERNEL_SOURCES = sources_hash(Path(__file__).with_name(name) for name in _FILES)
+KERNEL_SOURCES = sources_hash(Path(__file__).with_name(name) for name in KERNEL_FILES)
