@@ -119,7 +119,7 @@ def _problem_file(scene_file: str, seed: int, time_limit: float, iterations: int
     from rs_ompl.ompl_plugin.compat import to_ompl_yaw
     from rs_ompl.planning import path_step, tree_root
     from rs_ompl.world.collision import World
-    from rs_ompl.world.scene import MeshObstacle, load_any
+    from rs_ompl.world.scene import load_any
 
     scene = load_any(scene_file)
     world = World(scene, padding=0.05)
@@ -127,10 +127,7 @@ def _problem_file(scene_file: str, seed: int, time_limit: float, iterations: int
         (scene.goal, scene.start)
     ends = [(x, y, to_ompl_yaw(yaw)) for x, y, yaw in ends]  # OMPL's SO(2) is [-pi, pi)
     body, bounds, verts, _, counts, _, _ = world.prefilter_arrays
-    pieces = [verts[j, :counts[j]] for j in range(len(counts))]
-    for o in scene.obstacles:
-        if isinstance(o, MeshObstacle):
-            pieces += [o.vertices[f][:, :2] for f in o.faces]
+    pieces = [verts[j, :counts[j]] for j in range(len(counts))]  # the meshes' faces too
     r = scene.vehicle.turning_radius
     lines = [f"bounds {' '.join(map(repr, map(float, bounds)))}", f"radius {r!r}",
              f"body {' '.join(map(repr, map(float, body)))}",

@@ -5,6 +5,7 @@ the independent footprint check, determinism, limits, and OMPL's SimpleSetup."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -204,6 +205,16 @@ def test_deterministic_under_a_seed():
 def test_rewiring_radius_is_ompls():
     """OMPL's r_rrt for SE(2) (d = 3, measure area 2 pi): rewire_factor (4 area)^(1/3)."""
     assert r_rrt(1.1, 800 * 2 * math.pi) == pytest.approx(1.1 * (4 * 800) ** (1 / 3))
+
+
+def test_every_compiled_file_of_the_planner_is_in_its_cache_key():
+    """A file of this package compiling with ``kjit`` missing from ``jitkey.FILES`` would let
+    numba's cache serve planner code built from an older version of it."""
+    from rs_ompl.compiled import jitkey
+
+    package = Path(jitkey.__file__).parent
+    compiled = {f"compiled/{p.name}" for p in package.glob("*.py") if "@kjit" in p.read_text()}
+    assert compiled <= set(jitkey.FILES), compiled - set(jitkey.FILES)
 
 
 def test_cache_key_carries_the_sources_hash():

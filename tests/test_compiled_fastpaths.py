@@ -273,9 +273,32 @@ def test_a_motion_from_a_valid_start_skips_only_the_start(name):
             seen.append((motion_check(obs, a, b, R, step, table, counter, work, start_valid),
                          int(counter[0])))
         if seen[0][0] != PENDING and seen[1][0] != PENDING:
-            assert seen[1] == (seen[0][0], seen[0][1] - 1)
+            # an end invalid without FCL: it alone is tested, from a valid start or not
+            end_fails = not world.is_valid(b) and fast_flag(obs, *b) != UNSURE
+            assert seen[1] == (seen[0][0], seen[0][1] - (0 if end_fails else 1))
+            if seen[0][0] == VALID:  # each of the validator's rows tested once, the end too
+                assert seen[0][1] == len(curve_samples(a, b, R, step))
     assert answers == {VALID, INVALID}
     bad = next(p for p in _random_poses(scene, 4000, 9) if not world.is_valid(p)
                and fast_flag(obs, *p) != UNSURE)
     assert motion_check(obs, bad, bad, R, step, table, np.zeros(1, np.int64), work,
                         True) == INVALID
+
+
+@pytest.mark.parametrize("name", ["parallel-parking", "garage-entrance"])
+def test_a_motion_whose_end_fails_is_answered_by_its_end_before_the_solve(name):
+    """The end first, as OMPL's validators: an invalid end is the motion's answer, one pose
+    tested and no curve solved (``work`` untouched); other motions answer as before."""
+    scene, world, obs = _scene_world(name)
+    poses = _random_poses(scene, 4000, 12)
+    valid = world.poses_valid(poses)
+    table, work, step = fcl_table(), workspace(), 0.05
+    starts = poses[valid][:100]
+    ends = [p for p, ok in zip(poses, valid, strict=True)
+            if not ok and fast_flag(obs, *p) != UNSURE][:100]
+    for a, b in zip(starts, ends, strict=False):
+        work.seg[:] = np.nan
+        counter = np.zeros(1, np.int64)
+        table.n[:] = 0
+        assert motion_check(obs, a, b, R, step, table, counter, work, True) == INVALID
+        assert counter[0] == 1 and np.isnan(work.seg).all()

@@ -15,7 +15,7 @@ from rs_ompl.planning.optimize import Steering
 from rs_ompl.rs.cost import Cost
 from rs_ompl.world.bundled import resolve_scene
 from rs_ompl.world.collision import World
-from rs_ompl.world.scene import load_any
+from rs_ompl.world.scene import MeshObstacle, load_any
 
 
 @pytest.mark.parametrize("name", ["three-point-turn", "garage-entrance"])
@@ -119,7 +119,9 @@ def test_compiled_curve_check_asks_fcl_where_the_footprint_test_cannot_decide():
     scene = load_any(resolve_scene("garage-entrance"))
     world = World(scene, padding=0.05)
     check = CurveCheck(world, 0.05)
-    xmin, xmax, ymin, ymax = world.prefilter_arrays[-1][0]  # the pillar's box
+    pillar = next(o for o in scene.obstacles if isinstance(o, MeshObstacle)).vertices
+    xmin, ymin = pillar[:, :2].min(axis=0)
+    xmax, ymax = pillar[:, :2].max(axis=0)
     rng = np.random.default_rng(2)
     poses = np.column_stack([rng.uniform(xmin - 2, xmax + 2, 4000),
                              rng.uniform(ymin - 2, ymax + 2, 4000),

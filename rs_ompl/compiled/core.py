@@ -203,13 +203,14 @@ def warm_up() -> None:
     (a tiny problem: one box, 20 iterations, a motion FCL has to answer)."""
     if _WARM:
         return
+    from ..world.prefilter import make_pieces
     from .footprint import obstacles
 
     box = np.array([[[4.0, 4.0], [6.0, 4.0], [6.0, 6.0], [4.0, 6.0]]])
-    normals = np.array([[[0.0, -1.0], [1.0, 0.0], [0.0, 1.0], [-1.0, 0.0]]])
-    obs = obstacles(np.array([1.0, 0.5, 0.5]), np.array([0.0, 10.0, 0.0, 10.0]), box, normals,
-                    np.array([4]), np.array([[4.0, 6.0, 4.0, 6.0]]),
-                    np.array([[0.0, 1.0, 0.0, 1.0]]))
+    face = np.array([[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]])  # a mesh's face: FCL answers
+    p = make_pieces(np.zeros((0, 3, 2)), box, face, (0.0, 10.0, 0.0, 10.0), 1.0)
+    obs = obstacles(np.array([1.0, 0.5, 0.5]), np.array([0.0, 10.0, 0.0, 10.0]), p.verts,
+                    p.normals, p.counts, p.boxes, p.mesh_from)
     core = RRTstarCore(obs, (0.0, 10.0, 0.0, 10.0), 1.0, 0.1, RRTstarSettings(range=2.0), 1,
                        lambda pose: False)
     core.add_start((2.0, 2.0, 0.0))

@@ -5,13 +5,15 @@ A pose is valid when its padded footprint lies inside the bounds and FCL finds n
 
 * ``FREE``: the footprint's centre is farther than its circumradius from every obstacle and
   from the outside of the bounds (the clearance grid below), or an axis separates the
-  footprint from every convex piece near it by more than ``CLEAR_MARGIN`` and no mesh's box is
-  met (the pre-filter's ``CLEAR``): valid;
+  footprint from every convex piece near it by more than ``CLEAR_MARGIN`` (the meshes' faces
+  projected on the plane among them: the pre-filter's ``CLEAR``): valid;
 * ``OUTSIDE``: a corner leaves the bounds (the pre-filter's own test): invalid;
-* ``HIT``: some solid piece overlaps the footprint by at least ``HIT_MARGIN`` on every
-  separating axis (:func:`rs_ompl.world.prefilter.separated` with the margin negated): by the
-  separating-axis theorem they intersect that deeply, and FCL reports the collision: invalid;
-* ``UNSURE``: the rest (meshes, contacts within the margins, degenerate pieces): FCL decides.
+* ``HIT``: some solid piece (not a mesh's face, whose heights are not compared) overlaps the
+  footprint by at least ``HIT_MARGIN`` on every separating axis
+  (:func:`rs_ompl.world.prefilter.separated` with the margin negated): by the separating-axis
+  theorem they intersect that deeply, and FCL reports the collision: invalid;
+* ``UNSURE``: the rest (a mesh's face met, contacts within the margins, degenerate pieces):
+  FCL decides.
 
 The pieces are registered in the cells of a grid over the bounds (``CELL`` metres; each
 piece in the cells within the footprint's circumradius of its box), so a pose costs a few
@@ -24,16 +26,15 @@ grown footprint is ``FREE``, or whose shrunk footprint is ``HIT`` or has a corne
 outside the bounds, settles every pose in it; each voxel is settled on its first visit and
 remembered (``voxels``: 0 not visited, ``VOXEL_FREE``, ``OUTSIDE``, ``HIT`` or ``MIXED``; a
 free voxel has its own code, as ``FREE`` is 0). :func:`motion_check` reads a settled voxel
-itself, without a call per pose, and tests a pose of a mixed voxel by one call (each call
-of a compiled function taking :class:`Obstacles` costs an atomic reference-count increment
-and decrement per array of it when its callees may raise: measured, most of a pose's
-cost).
+inline and tests a pose of a mixed voxel by one call (a call taking :class:`Obstacles` costs
+an atomic reference count per array when its callees may raise: most of a pose's cost).
 
 :func:`motion_check` tests the very poses
 :class:`rs_ompl.ompl_plugin.motion_validator.ReedsSheppMotionValidator` tests (the rows of
 :func:`rs_ompl.rs.path.sample_segments`, each computed from the same knot by the same closed
 form), coarse to fine (every 16th, then the rows between...) so a collision anywhere is found
-early. ``UNSURE`` poses without an answer in the table of FCL's answers are handed back
+early; a curve it solves itself (``SOLVE``) has its end tested before the solve, as OMPL's
+validators do. ``UNSURE`` poses without an answer in the table of FCL's answers are handed back
 (``PENDING``) for FCL to answer in one batch.
 """
 
@@ -76,10 +77,9 @@ GX, GY, GINV, GNX, GNY, GBINS, GDELTA = range(7)
 
 class Obstacles(NamedTuple):
     """The world as the compiled checks see it (see :attr:`World.prefilter_arrays`), with
-    ``solid`` (pieces whose HIT can be trusted: positive area, no degenerate edge), the
-    ``grid`` (see ``GX``...), its cells' items (piece ``j``, or mesh box ``M + b``) in
-    compressed rows ``start (nx ny + 1,)``, ``items``, and the ``voxels``' flags (filled as
-    they are visited)."""
+    ``solid`` (pieces whose HIT can be trusted: positive area, no degenerate edge, not a
+    mesh's face), the ``grid`` (see ``GX``...), its cells' pieces in compressed rows ``start
+    (nx ny + 1,)``, ``items``, and the ``voxels``' flags (filled as they are visited)."""
 
     body: np.ndarray
     bounds: np.ndarray
@@ -87,7 +87,6 @@ class Obstacles(NamedTuple):
     normals: np.ndarray
     counts: np.ndarray
     boxes: np.ndarray
-    mesh_boxes: np.ndarray
     solid: np.ndarray
     grid: np.ndarray
     start: np.ndarray
@@ -142,20 +141,21 @@ def grown_table(table: FclTable, known: int) -> FclTable:
     return bigger
 
 
-def obstacles(body, bounds, verts, normals, counts, boxes, mesh_boxes) -> Obstacles:
-    """:class:`Obstacles` from the pre-filter's arrays (:attr:`World.prefilter_arrays`)."""
+def obstacles(body, bounds, verts, normals, counts, boxes, mesh_from: int) -> Obstacles:
+    """:class:`Obstacles` from the pre-filter's arrays (:attr:`World.prefilter_arrays`; pieces
+    ``mesh_from`` on are meshes' faces)."""
     body = np.asarray(body, dtype=float)
     bounds = np.asarray(bounds, dtype=float)
     verts = np.ascontiguousarray(verts, dtype=float).reshape(-1, 4, 2)
     normals = np.ascontiguousarray(normals, dtype=float).reshape(-1, 4, 2)
     counts = np.asarray(counts, dtype=np.int64)
     boxes = np.asarray(boxes, dtype=float).reshape(-1, 4)
-    mesh_boxes = np.asarray(mesh_boxes, dtype=float).reshape(-1, 4)
     solid = np.zeros(len(counts), np.bool_)
     for j, n in enumerate(counts):
         v = verts[j, :n]
         area = 0.5 * np.sum(v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1])
-        solid[j] = abs(area) > 0.0 and bool(np.all(np.hypot(*normals[j, :n].T) > 0.5))
+        solid[j] = abs(area) > 0.0 and bool(np.all(np.hypot(*normals[j, :n].T) > 0.5)) and \
+            j < mesh_from
     xmin, xmax, ymin, ymax = bounds
     area = (xmax - xmin) * (ymax - ymin)
     cell = max(CELL, math.sqrt(area / MAX_CELLS), math.sqrt(area * HEADING_BINS / MAX_VOXELS))
@@ -166,10 +166,10 @@ def obstacles(body, bounds, verts, normals, counts, boxes, mesh_boxes) -> Obstac
     delta = (cell / math.sqrt(2.0) + math.hypot(max(front, rear), half) * math.pi / HEADING_BINS
              + rounding)
     reach = (math.hypot(0.5 * (front + rear) + delta, half + delta) + CLEAR_MARGIN + rounding)
-    grown = np.vstack([boxes, mesh_boxes]) + np.array([-reach, reach, -reach, reach])
+    grown = boxes + np.array([-reach, reach, -reach, reach])
     start, items = bin_boxes(grown, np.array([xmin, ymin]), cell, nx, ny)  # cell i * ny + k
     grid = np.array([xmin, ymin, 1.0 / cell, nx, ny, HEADING_BINS, delta])
-    return Obstacles(body, bounds, verts, normals, counts, boxes, mesh_boxes, solid, grid,
+    return Obstacles(body, bounds, verts, normals, counts, boxes, solid, grid,
                      start, items, np.zeros(nx * ny * HEADING_BINS, np.uint8))
 
 
@@ -212,14 +212,9 @@ def _flag(obs, x, y, yaw, grow, margin, hit_margin):
     hl, hw = 0.5 * (front + rear), half
     cx, cy = x + c * m, y + s * m
     cell = _cell(obs.grid, cx, cy)
-    pieces = obs.counts.shape[0]
     unsure = outside
     for t in range(obs.start[cell], obs.start[cell + 1]):
         j = obs.items[t]
-        if j >= pieces:
-            if boxes_meet(extent, obs.mesh_boxes[j - pieces], margin):
-                unsure = True
-            continue
         if boxes_meet(extent, obs.boxes[j], margin) and not separated(
                 cx, cy, c, s, hl + grow, hw + grow, obs.verts[j], obs.normals[j], obs.counts[j],
                 margin):
@@ -341,10 +336,15 @@ def word_check(obs, a, b, radius, step, table, counter, work, count, start_valid
     """:func:`motion_check` of the curve from ``a`` to ``b`` made of the first ``count``
     segments of ``work.steer``, ``work.gear``, ``work.seg`` (metres) (e.g. the weighted
     steering's word, :mod:`rs_ompl.compiled.curve_check`), or of the shortest curve, solved
-    here, when ``count`` is ``SOLVE`` (the planner's kernels call this directly: a call
-    taking :class:`Obstacles` costs reference counts of its every array)."""
+    here after its end is found not invalid, when ``count`` is ``SOLVE`` (the planner's
+    kernels call this directly: a call taking :class:`Obstacles` costs reference counts)."""
     steer, gear, seg, knots, last = work.steer, work.gear, work.seg, work.knots, work.last
-    if count == SOLVE:
+    end, count_solved = VALID, count == SOLVE
+    if count_solved:  # the end first (module docstring)
+        counter[0] += 1
+        end = _row_answer(obs, b[0], b[1], wrap_angle(b[2]), table)
+        if end == INVALID:
+            return INVALID
         count = curve_word(a[0], a[1], a[2], b[0], b[1], b[2], radius, steer, gear, seg)
         if count == 0:  # outside the solver's domain: no curve to drive
             return INVALID
@@ -355,13 +355,13 @@ def word_check(obs, a, b, radius, step, table, counter, work, count, start_valid
         last[i + 1] = last[i] + segment_rows(seg[i], step)
         x, y, h = advance_jit(x, y, h, steer[i], gear[i], seg[i], radius)
     rows = last[count] + 1
-    g, voxels = obs.grid, obs.voxels
-    x0, y0, inv, nx, ny, bins = g[GX], g[GY], g[GINV], int(g[GNX]), int(g[GNY]), int(g[GBINS])
-    waiting = False
+    waiting = end == PENDING
     stride = 16
     skip = 16 if start_valid and rows > 1 else 0  # row 0 (a itself) tested first, or never
     while stride >= 1:
         for r in range(skip if stride == 16 else stride, rows, 16 if stride == 16 else 2 * stride):
+            if r == rows - 1 and count_solved:
+                continue  # the end, tested first
             counter[0] += 1
             if r == rows - 1:
                 px, py, ph = b[0], b[1], wrap_angle(b[2])
@@ -375,18 +375,26 @@ def word_check(obs, a, b, radius, step, table, counter, work, count, start_valid
                 px, py, ph = advance_jit(knots[i, 0], knots[i, 1], knots[i, 2], steer[i],
                                          gear[i], row_offset(seg[i], n, r - last[i]), radius)
                 ph = wrap_angle(ph)
-            v = voxel_index(px, py, ph, x0, y0, inv, nx, ny, bins)
-            code = voxels[v] if v >= 0 else 0  # a settled voxel, read here (no call)
-            if code == VOXEL_FREE:
-                continue
-            if code == OUTSIDE or code == HIT:
-                return INVALID
-            # a mixed voxel: the pose's own test (pose_flag), called directly
-            flag = _flag(obs, px, py, ph, 0.0, CLEAR_MARGIN, HIT_MARGIN) if code == MIXED \
-                else fast_flag(obs, px, py, ph)
-            ok = settle(flag, px, py, ph, table)
+            ok = _row_answer(obs, px, py, ph, table)
             if ok == INVALID:
                 return INVALID
             waiting = waiting or ok == PENDING
         stride //= 2
     return PENDING if waiting else VALID
+
+
+@kjit(inline="always")
+def _row_answer(obs, px, py, ph, table):
+    """``VALID``, ``INVALID`` or ``PENDING`` of one pose of a motion (inlined: a settled
+    voxel is read here, without a call taking :class:`Obstacles`)."""
+    g = obs.grid
+    v = voxel_index(px, py, ph, g[GX], g[GY], g[GINV], int(g[GNX]), int(g[GNY]), int(g[GBINS]))
+    code = obs.voxels[v] if v >= 0 else 0
+    if code == VOXEL_FREE:
+        return VALID
+    if code == OUTSIDE or code == HIT:
+        return INVALID
+    # a mixed voxel: the pose's own test (pose_flag), called directly
+    flag = _flag(obs, px, py, ph, 0.0, CLEAR_MARGIN, HIT_MARGIN) if code == MIXED \
+        else fast_flag(obs, px, py, ph)
+    return settle(flag, px, py, ph, table)

@@ -5,9 +5,9 @@
 kernel, the world's separating-axis test, the other files of this package) is not part of the
 key, so an edit there would leave a stale planner in the cache. :func:`kjit` compiles like
 ``njit(cache=True)`` with :data:`COMPILED_SOURCES`, a hash of all those files (this
-package's, the world's collision and pre-filter modules, and the math layer's
-:data:`rs_ompl.rs.jit.KERNEL_SOURCES`), added to the
-key: any edit of one of them recompiles every function of this package.
+package's, this one's with its compile options, the world's collision and pre-filter
+modules, and the math layer's :data:`rs_ompl.rs.jit.KERNEL_SOURCES`), added to the key: any
+edit of one of them recompiles every function of this package.
 
 It replaces numba's ``FunctionCache`` of the dispatcher by a subclass whose ``_index_key``
 appends the hash (numba >= 0.60: ``Dispatcher.enable_caching`` installs
@@ -24,11 +24,12 @@ from numba.core.caching import FunctionCache
 from ..rs.jit import KERNEL_SOURCES, sources_hash
 
 _PACKAGE = Path(__file__).resolve().parents[1]
-_FILES = ("world/collision.py", "world/prefilter.py", "compiled/footprint.py", "compiled/heap.py",
-          "compiled/index.py", "compiled/kernel.py", "compiled/pricing.py", "compiled/prm.py",
-          "compiled/prm_search.py", "rs/word_summary.py")
+FILES = ("world/collision.py", "world/prefilter.py", "compiled/curve_check.py",
+         "compiled/footprint.py", "compiled/heap.py", "compiled/index.py", "compiled/jitkey.py",
+         "compiled/kernel.py", "compiled/pricing.py", "compiled/prm.py", "compiled/prm_search.py",
+         "rs/word_summary.py")
 # the math layer's compiled files are hashed by rs.jit already
-COMPILED_SOURCES = sources_hash(_PACKAGE / name for name in _FILES) ^ KERNEL_SOURCES
+COMPILED_SOURCES = sources_hash(_PACKAGE / name for name in FILES) ^ KERNEL_SOURCES
 
 
 class _KeyedCache(FunctionCache):

@@ -12,7 +12,7 @@ import fcl
 import numpy as np
 
 from .polygon import simplify_outward, triangulate
-from .prefilter import CLEAR, NEAR, OUTSIDE, flags_kernel, make_pieces
+from .prefilter import CLEAR, NEAR, OUTSIDE, Pieces, flags_kernel, make_pieces
 from .scene import BoxObstacle, MeshObstacle, PolygonObstacle, Scene
 
 # The world is planar: boxes are prisms z in [-1, 1], polygons flat triangles at z = 0 (meshes
@@ -121,7 +121,7 @@ class SceneGeometry:
 
     objects: list
     manager: object
-    pieces: tuple
+    pieces: Pieces
     triangles: int
     seconds: float
 
@@ -151,12 +151,11 @@ def _build_geometry(scene: Scene) -> SceneGeometry:
         manager.registerObjects(objects)
     manager.setup()
     boxes = [o.outline() for o in scene.obstacles if isinstance(o, BoxObstacle)]
-    meshes = [o.outline() for o in scene.obstacles if isinstance(o, MeshObstacle)]
-    pieces = make_pieces(
-        triangles, np.array(boxes).reshape(-1, 4, 2),
-        np.array([[m[:, 0].min(), m[:, 0].max(), m[:, 1].min(), m[:, 1].max()]
-                  for m in meshes]).reshape(-1, 4), scene.bounds,
-        cell=scene.vehicle.length).tables()
+    faces = [o.vertices[o.faces][:, :, :2] for o in scene.obstacles
+             if isinstance(o, MeshObstacle)]
+    pieces = make_pieces(triangles, np.array(boxes).reshape(-1, 4, 2),
+                         np.concatenate(faces) if faces else np.zeros((0, 3, 2)),
+                         scene.bounds, cell=scene.vehicle.length)
     return SceneGeometry(objects, manager, pieces, len(triangles), time.perf_counter() - t0)
 
 
@@ -202,16 +201,19 @@ class World:
         poses = np.ascontiguousarray(np.atleast_2d(np.asarray(poses, dtype=float)))
         if poses.ndim != 2 or poses.shape[1] != 3:
             raise ValueError(f"poses must have shape (N, 3), got {poses.shape}")
-        return flags_kernel(poses, self._body_dims, self._bounds, *self._pieces, CLEAR_MARGIN)
+        return flags_kernel(poses, self._body_dims, self._bounds, *self._pieces.tables(),
+                            CLEAR_MARGIN)
 
     @property
-    def prefilter_arrays(self) -> tuple[np.ndarray, ...]:
+    def prefilter_arrays(self) -> tuple:
         """The pre-filter's inputs, for compiled callers of
         :func:`rs_ompl.world.prefilter.separated`: ``body`` ``(front, rear, half width)`` of the
         padded footprint from the rear axle, ``bounds`` ``(xmin, xmax, ymin, ymax)``, and the
         convex pieces ``verts (M, 4, 2)``, ``normals (M, 4, 2)``, ``counts (M,)``, ``boxes (M,
-        4)`` and the meshes' ``mesh_boxes (K, 4)``."""
-        return (self._body_dims, self._bounds, *self._pieces[:5])  # see Pieces.tables
+        4)`` and ``mesh_from``, the first piece that is a mesh's face projected on the plane
+        (:class:`rs_ompl.world.prefilter.Pieces`)."""
+        p = self._pieces
+        return (self._body_dims, self._bounds, p.verts, p.normals, p.counts, p.boxes, p.mesh_from)
 
     def in_bounds(self, poses) -> np.ndarray:
         """Whether each footprint of ``(N, 3)`` poses lies inside the bounds."""

@@ -1,11 +1,11 @@
 """The compiled pre-filter of the world check: footprints far from every obstacle are cleared
 without FCL.
 
-The obstacles are kept as convex pieces (the polygons' triangles and the boxes) with their
-edge normals and bounding boxes, binned in a uniform grid over the bounds (CSR tables), so a
-footprint is tested only against the pieces of the cells it overlaps: a world of 10^5 pieces
-costs a batch of footprints what one of a hundred did (the pieces list was scanned whole for
-every batch).
+The obstacles are kept as convex pieces (the polygons' triangles, the boxes and the meshes'
+faces projected on the plane) with their edge normals and bounding boxes, binned in a
+uniform grid over the bounds (CSR tables), so a footprint is tested only against the pieces
+of the cells it overlaps: a world of 10^5 pieces costs a batch of footprints what one of a
+hundred did (the pieces list was scanned whole for every batch).
 """
 
 from __future__ import annotations
@@ -26,16 +26,17 @@ MAX_CELLS = 1 << 20
 class Pieces:
     """Convex pieces: ``verts (M, 4, 2)`` (triangles use 3), unit edge normals ``(M, 4, 2)``
     (zero for a degenerate edge: no axis, it separates nothing), vertex ``counts (M,)``,
-    bounding ``boxes (M, 4)`` (xmin, xmax, ymin, ymax), the boxes ``(K, 4)`` of the meshes
-    (never cleared inside them), and the grid: ``origin (2,)``, ``cell`` (m), ``shape``
-    ``(nx, ny)``, ``start (nx * ny + 1,)`` and ``items``: the pieces of cell ``k`` are
-    ``items[start[k]:start[k + 1]]``."""
+    bounding ``boxes (M, 4)`` (xmin, xmax, ymin, ymax), ``mesh_from``: pieces ``mesh_from``
+    on are the meshes' faces projected on the plane (separated from them, a footprint is
+    apart from the mesh whatever its heights; overlapping one, it may pass above or below),
+    and the grid: ``origin (2,)``, ``cell`` (m), ``shape`` ``(nx, ny)``, ``start (nx * ny +
+    1,)`` and ``items``: the pieces of cell ``k`` are ``items[start[k]:start[k + 1]]``."""
 
     verts: np.ndarray
     normals: np.ndarray
     counts: np.ndarray
     boxes: np.ndarray
-    mesh_boxes: np.ndarray
+    mesh_from: int
     origin: np.ndarray
     cell: float
     shape: tuple[int, int]
@@ -44,23 +45,29 @@ class Pieces:
 
     def tables(self) -> tuple:
         """The arguments of :func:`flags_kernel` after ``poses, body, bounds``."""
-        return (self.verts, self.normals, self.counts, self.boxes, self.mesh_boxes,
-                self.origin, self.cell, self.shape[0], self.shape[1], self.start, self.items)
+        return (self.verts, self.normals, self.counts, self.boxes, self.origin, self.cell,
+                self.shape[0], self.shape[1], self.start, self.items)
 
 
-def make_pieces(triangles: np.ndarray, quads: np.ndarray, mesh_boxes: np.ndarray,
+def make_pieces(triangles: np.ndarray, quads: np.ndarray, mesh_faces: np.ndarray,
                 bounds, cell: float) -> Pieces:
     """:class:`Pieces` of ``triangles (T, 3, 2)`` and convex ``quads (Q, 4, 2)``, all
-    counter-clockwise, with a grid of side at least ``cell`` metres over ``bounds``."""
-    m = len(triangles) + len(quads)
-    verts = np.zeros((m, 4, 2))
-    verts[:len(triangles), :3] = triangles
-    verts[len(triangles):] = quads
-    counts = np.concatenate([np.full(len(triangles), 3, np.int64),
-                             np.full(len(quads), 4, np.int64)])
-    nxt = verts.copy()
-    nxt[:len(triangles), :3] = np.roll(triangles, -1, axis=1)
-    nxt[len(triangles):] = np.roll(quads, -1, axis=1)
+    counter-clockwise, and the meshes' faces projected on the plane ``(F, 3, 2)`` (either
+    orientation, degenerate ones too), with a grid of side at least ``cell`` metres over
+    ``bounds``."""
+    groups = [(np.asarray(triangles, float).reshape(-1, 3, 2), 3),
+              (np.asarray(quads, float).reshape(-1, 4, 2), 4),
+              (np.asarray(mesh_faces, float).reshape(-1, 3, 2), 3)]
+    m = sum(len(g) for g, _ in groups)
+    mesh_from = m - len(groups[2][0])
+    verts, nxt = np.zeros((m, 4, 2)), np.zeros((m, 4, 2))  # a triangle's 4th edge: no normal
+    counts = np.empty(m, np.int64)
+    at = 0
+    for g, k in groups:
+        verts[at:at + len(g), :k] = g
+        nxt[at:at + len(g), :k] = np.roll(g, -1, axis=1)
+        counts[at:at + len(g)] = k
+        at += len(g)
     edge = nxt - verts
     norm = np.hypot(edge[..., 0], edge[..., 1])
     normals = np.zeros_like(verts)
@@ -77,8 +84,7 @@ def make_pieces(triangles: np.ndarray, quads: np.ndarray, mesh_boxes: np.ndarray
     ny = max(1, math.ceil((ymax - ymin) / side))
     origin = np.array([xmin, ymin])
     start, items = bin_boxes(boxes, origin, side, nx, ny)
-    return Pieces(verts, normals, counts, boxes, np.asarray(mesh_boxes, float).reshape(-1, 4),
-                  origin, side, (nx, ny), start, items)
+    return Pieces(verts, normals, counts, boxes, mesh_from, origin, side, (nx, ny), start, items)
 
 
 @njit(cache=True)
@@ -116,8 +122,8 @@ def bin_boxes(boxes, origin, side, nx, ny):
 
 
 @njit(cache=True)
-def flags_kernel(poses, body, bounds, verts, normals, counts, boxes, mesh_boxes, origin, side,
-                 nx, ny, start, items, margin):
+def flags_kernel(poses, body, bounds, verts, normals, counts, boxes, origin, side, nx, ny,
+                 start, items, margin):
     """Per pose ``CLEAR``, ``OUTSIDE`` or ``NEAR`` (see :meth:`World.flags`); ``body`` is
     ``(front, rear, half width)`` of the padded footprint from the rear axle. A footprint
     inside the bounds is tested against the pieces of the grid cells its box (grown by
@@ -140,12 +146,6 @@ def flags_kernel(poses, body, bounds, verts, normals, counts, boxes, mesh_boxes,
             extent[0], extent[1] = min(extent[0], px), max(extent[1], px)
             extent[2], extent[3] = min(extent[2], py), max(extent[3], py)
         if out[i] == OUTSIDE:
-            continue
-        for b in range(mesh_boxes.shape[0]):  # meshes are left to FCL wherever their box is met
-            if boxes_meet(extent, mesh_boxes[b], margin):
-                out[i] = NEAR
-                break
-        if out[i] == NEAR:
             continue
         cx, cy = poses[i, 0] + c * m, poses[i, 1] + s * m
         x0, x1 = _cell_range(extent[0] - margin, extent[1] + margin, origin[0], side, nx)
