@@ -70,7 +70,7 @@ def _seed(x0, y0, t0, x1, y1, t1, radius):
             lengths)
 
 
-def _build(sources: int):
+def _build_search(sources: int):
     """The compiled search; ``sources`` (:data:`rs_ompl.rs.jit.KERNEL_SOURCES`) is part of its
     cache key, because it takes in the kernel, the word table and the integrator of other
     files."""
@@ -101,6 +101,12 @@ def _build(sources: int):
             if shortest + weights[1] < best[0]:  # every other word changes gear at least once
                 best = other_words(best, goal, v, shortest, weights)
         return best, seed and best[0] == first, goal  # (only a cheaper one replaces the seed)
+
+    return _search
+
+
+def _build(sources: int):
+    """The compiled entry points, keyed by ``sources`` as :func:`_build_search`."""
 
     @njit(cache=True)
     def weighted_solve(x0, y0, t0, x1, y1, t1, radius, reverse, cusp, start_gear, seed=True):
@@ -145,9 +151,10 @@ def _build(sources: int):
                                 start_gear, True)[0]
         return out
 
-    return _search, weighted_solve, weighted_many
+    return weighted_solve, weighted_many
 
 
-search, weighted_solve, weighted_many = _build(KERNEL_SOURCES)
+search = _build_search(KERNEL_SOURCES)
+weighted_solve, weighted_many = _build(KERNEL_SOURCES)
 # (module globals, resolved when compiled: plain Python in tests when patched)
 solve_pair = weighted_solve  # the name weighted_many calls (a global: resolved when compiled)
