@@ -49,10 +49,7 @@ def _around(scene, rng, n, margin=3.0):
 
 def _meets_a_mesh_box(scene, world, pose) -> bool:
     """Whether the padded footprint meets a mesh's bounding box (shapely)."""
-    front, rear, half = world.prefilter_arrays[0]
-    c, s = math.cos(pose[2]), math.sin(pose[2])
-    local = np.array([[-rear, -half], [front, -half], [front, half], [-rear, half]])
-    footprint = shapely.Polygon(pose[:2] + local @ np.array([[c, s], [-s, c]]))
+    footprint = shapely.Polygon(scene.vehicle.footprints(pose, world.padding)[0])
     return any(shapely.box(*o.vertices[:, :2].min(axis=0), *o.vertices[:, :2].max(axis=0))
                .intersects(footprint) for o in scene.obstacles if isinstance(o, MeshObstacle))
 
