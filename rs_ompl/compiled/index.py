@@ -63,16 +63,22 @@ def heading_bin(yaw):
 
 
 @kjit
-def bin_gaps(yaw, radius, gaps):
-    """``gaps[h]``: ``radius`` times the least turn from ``yaw`` into heading bin ``h`` (a
-    lower bound of the distance to any vertex in it), slightly shrunk as the bound is."""
-    for h in range(HEADING_BINS):
-        lo = -math.pi + h * BIN_WIDTH
-        if lo <= yaw <= lo + BIN_WIDTH:
-            gaps[h] = 0.0
-        else:
-            turn = min(abs(wrap_angle(yaw - lo)), abs(wrap_angle(yaw - lo - BIN_WIDTH)))
-            gaps[h] = radius * turn * (1.0 - BOUND_SLACK) - BOUND_SLACK * radius
+def bin_gap(yaw, radius, h):
+    """``radius`` times the least turn from ``yaw`` into heading bin ``h`` (a lower bound of
+    the distance to any vertex in it), slightly shrunk as the bound is."""
+    lo = -math.pi + h * BIN_WIDTH
+    if lo <= yaw <= lo + BIN_WIDTH:
+        return 0.0
+    turn = min(abs(wrap_angle(yaw - lo)), abs(wrap_angle(yaw - lo - BIN_WIDTH)))
+    return radius * turn * (1.0 - BOUND_SLACK) - BOUND_SLACK * radius
+
+
+@kjit
+def bin_gaps(yaw, radius):
+    """:func:`bin_gap` of every heading bin, as a tuple (no array to allocate per query)."""
+    return (bin_gap(yaw, radius, 0), bin_gap(yaw, radius, 1), bin_gap(yaw, radius, 2),
+            bin_gap(yaw, radius, 3), bin_gap(yaw, radius, 4), bin_gap(yaw, radius, 5),
+            bin_gap(yaw, radius, 6), bin_gap(yaw, radius, 7))
 
 
 @kjit
@@ -194,8 +200,7 @@ def nearest_k(grid, head, nxt, poses, q, radius, k, out, dist, cand, cand_lb, co
         return 0
     qi, qk = cell_xy(grid, q[0], q[1])
     cell = 1.0 / grid[2]
-    gaps = np.empty(HEADING_BINS)
-    bin_gaps(q[2], radius, gaps)
+    gaps = bin_gaps(q[2], radius)
     cq, sq, reach = math.cos(q[2]), math.sin(q[2]), math.inf
     # rings nearer than the occupied box or beyond its far side hold no vertex: skipped, and
     # so are the cells of a ring outside it (the rest visited in the same order)
@@ -214,9 +219,10 @@ def nearest_k(grid, head, nxt, poses, q, radius, k, out, dist, cand, cand_lb, co
                 if i < i_lo or i > i_hi or cell_gap(grid, i, kk, q[0], q[1]) > bound:
                     continue
                 for h in range(HEADING_BINS):
-                    if gaps[h] <= bound:
-                        m = _bounded(head[(kk * nx + i) * HEADING_BINS + h], nxt, poses, q,
-                                     radius, bound, cand, cand_lb, m)
+                    v = head[(kk * nx + i) * HEADING_BINS + h]
+                    if v >= 0 and gaps[h] <= bound:  # (a call per empty list costs its
+                        m = _bounded(v, nxt, poses, q, radius, bound, cand, cand_lb, m)
+                        # arrays' reference counts: most lists of a young tree are empty)
         while m > 0:  # the candidate of least bound next
             lb, v, m = heap_pop(cand_lb, cand, m)
             if lb > bound:
@@ -268,8 +274,7 @@ def near(grid, head, nxt, poses, q, radius, r, out, dist, counter):
     nx = int(grid[3])
     i0, k0 = cell_xy(grid, q[0] - r, q[1] - r)
     i1, k1 = cell_xy(grid, q[0] + r, q[1] + r)
-    gaps = np.empty(HEADING_BINS)
-    bin_gaps(q[2], radius, gaps)
+    gaps = bin_gaps(q[2], radius)
     cq, sq, reach = math.cos(q[2]), math.sin(q[2]), lateral_reach(r, radius)
     n = 0
     for k in range(k0, k1 + 1):

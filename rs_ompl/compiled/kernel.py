@@ -41,7 +41,7 @@ from ..rs.angles import wrap_angle
 from ..rs.geometric import distance_one
 from ..rs.sampling import curve_pose_kernel
 from .footprint import INVALID, PENDING, SOLVE, VALID, Workspace, word_check, workspace
-from .index import insert, lists_of, lower_bound, near, nearest, next_uniform
+from .index import insert, lists_of, lower_bound, near, nearest_k, next_uniform
 from .jitkey import kjit
 from .pricing import edge_costs, junction, price_neighbours, rewired_cost
 
@@ -352,8 +352,9 @@ def run_chunk(t, p, obs, bounds, goals, table, iterations):
         t.ints[ITER] += 1
         _sample(t.sample, t.rng, t.ints, p, bounds, goals)
         q = t.sample
-        nv, d = nearest(t.grid, t.cell_head, t.cell_next, t.poses, q, p[RADIUS], t.cand,
-                        t.cand_lb, t.ints[SOLVES:SOLVES + 1])
+        nearest_k(t.grid, t.cell_head, t.cell_next, t.poses, q, p[RADIUS], 1, t.nbh, t.nbh_d,
+                  t.cand, t.cand_lb, t.ints[SOLVES:SOLVES + 1])  # (into the scratch of near:
+        nv, d = t.nbh[0], t.nbh_d[0]  # free until near fills it; no arrays allocated)
         steered = d > p[RANGE]
         if steered:
             x, y, h = curve_pose_kernel(t.poses[nv, 0], t.poses[nv, 1], t.poses[nv, 2], q[0],
