@@ -90,6 +90,30 @@ def test_neighbours_equal_brute_force(offset):
     assert count[0] < 0.5 * len(queries) * 3 * 4 * len(poses)
 
 
+def test_neighbours_in_trees_of_one_and_two_vertices():
+    """A tree of one vertex (the root alone: a start in a tight slot, every extension failing)
+    and of two: vertex 0 is the only entry of its vertex list, and must still be found."""
+    rng = np.random.default_rng(11)
+    bounds = (-10.0, 25.0, -4.0, 4.5)
+    for size in (1, 2):
+        poses = np.column_stack([rng.uniform(bounds[0], bounds[1], size),
+                                 rng.uniform(bounds[2], bounds[3], size),
+                                 rng.uniform(-math.pi, math.pi, size)])
+        for cell in (0.7, 1.5):
+            tree = tree_of(poses, bounds, cell)
+            count = np.zeros(1, np.int64)
+            out, dist = np.zeros(size, np.int64), np.zeros(size)
+            for _ in range(40):
+                q = np.array([rng.uniform(-12.0, 27.0), rng.uniform(-6.0, 6.0),
+                              rng.uniform(-math.pi, math.pi)])
+                v, d = nearest(tree.grid, tree.cell_head, tree.cell_next, tree.poses, q, R,
+                               tree.cand, tree.cand_lb, count)
+                assert (v, d) == brute_neighbours(poses, q)
+                n = near(tree.grid, tree.cell_head, tree.cell_next, tree.poses, q, R, 40.0,
+                         out, dist, count)
+                assert list(out[:n]) == brute_neighbours(poses, q, 40.0)[0]
+
+
 def _scene_world(name, padding=0.05):
     scene = load_any(resolve_scene(name))
     world = World(scene, padding=padding)
