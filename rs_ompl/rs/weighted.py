@@ -53,7 +53,7 @@ __all__ = ["cusp_arc", "weighted_many", "weighted_solve"]
 # --- The search -------------------------------------------------------------------------------
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _seed(x0, y0, t0, x1, y1, t1, radius):
     """The geometric kernel's shortest path as ``(length, n, steers, gears, lengths)``."""
     k, code, length, l0, l1, l2, l3, l4, _, _, flip = solve(x0, y0, t0, x1, y1, t1, radius,

@@ -33,14 +33,14 @@ from .weighted_words import (
 # reverse > 3 (docs/solver.md, "Weighted steering").
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def cusp_arc(reverse, gear):
     """The arc ``b`` between a cusp and a straight driven in ``gear``; NaN if there is none."""
     c = 0.5 * (1.0 - reverse) if gear > 0 else 0.5 * (reverse - 1.0) / reverse
     return math.acos(c) if -1.0 <= c <= 1.0 else math.nan
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def cusp_arcs(reverse):
     """``(b, cos b, sin b)`` of :func:`cusp_arc` before a forward straight, then before a
     backward one."""
@@ -49,14 +49,14 @@ def cusp_arcs(reverse):
     return (bf, math.cos(bf), math.sin(bf), bb, math.cos(bb), math.sin(bb))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _cusp_arc_of(arcs, gear):
     """``(b, cos b, sin b)`` of :func:`cusp_arc` for a straight in ``gear`` (from
     :func:`cusp_arcs`)."""
     return (arcs[0], arcs[1], arcs[2]) if gear > 0 else (arcs[3], arcs[4], arcs[5])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _pair_floor(fixed, gear, turn, same, shortest, weights):
     """The least cost of a word with ``fixed`` radii in ``gear`` (its cusp arcs and straight),
     every other piece in ``gear`` but the two outer arcs, whose sum (``same``), else
@@ -70,14 +70,14 @@ def _pair_floor(fixed, gear, turn, same, shortest, weights):
         cusp * changes
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _centres(x, y, v, k1, k3):
     """``(dx, dy)`` from the start's circle of steer ``k1`` to the goal's of steer ``k3``."""
     sp, vers, cover = v
     return x - k3 * sp, y - k1 * (vers if k1 == k3 else cover)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _backwards(goal):
     """The goal for the word with its segments in reverse order (gears kept)."""
     x, y, phi = goal
@@ -85,7 +85,7 @@ def _backwards(goal):
     return (x * c + y * s, x * s - y * c, phi)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _ccsc(best, goal, solve_goal, v, shortest, weights, arcs, backwards):
     """``k1 g1 | -k1 g2 (arc b) S g2, k3 g2`` (``g2 = -g1``): the middle circle touches the
     start's, and with the S direction ``h`` fixed by ``b``, its tangency to the goal's circle
@@ -128,7 +128,7 @@ def _ccsc(best, goal, solve_goal, v, shortest, weights, arcs, backwards):
     return best
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _ccscc(best, goal, v, shortest, weights, arcs):
     """``k1 g1 | -k1 g2 (b) S g2, k3 g2 (b) | -k3 g1``: both inner circles touch an outer one;
     ``sin(delta - h) = (k1 + k3)(1 - 2 cos b) / |D|``, ``s = g2 |D| cos(delta - h) - 4 sin b``
@@ -188,7 +188,7 @@ def _rest_tables():
 _REST_STEER, _REST_GEAR = _rest_tables()
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _root_floor(u, gears, p, two, shortest, weights):
     """The least cost of a CC|CC (``two``: middle arcs ``u`` in both gears, outer arcs turning
     ``p + 2 u``) or C|CC|C (middle arcs ``u`` in the gear of ``gears[1]``, the outer arcs'
@@ -206,7 +206,7 @@ def _root_floor(u, gears, p, two, shortest, weights):
     return low + cusp * changes
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _base_solutions(b, rdx, rdy, p, ar, gears, shortest, weights, bound):
     """Reeds and Shepp's closed forms (as in :mod:`rs_ompl.reference.exhaustive`) of base ``b``
     for a goal with heading ``p`` whose right circle is at ``(rdx, rdy)`` from the start's
@@ -243,7 +243,7 @@ def _base_solutions(b, rdx, rdy, p, ar, gears, shortest, weights, bound):
     return first, second, ar
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _rest(best, goal, v, shortest, weights):
     """CC|CC and C|CC|C: the goal moved by each transform, solved in the base."""
     x0, y0, phi = goal
@@ -272,7 +272,7 @@ def _rest(best, goal, v, shortest, weights):
     return best
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def other_words(best, goal, v, shortest, weights):
     """Every word with a cusp that :func:`ccc_words` does not hold."""
     arcs = cusp_arcs(weights[0])

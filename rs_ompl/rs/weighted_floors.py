@@ -34,7 +34,7 @@ WRAP_EDGE = ANGLE_TOL + 1e-12 + 1e-13
 WRAP_SLACK = 1e-12
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def fast_atan2(y, x):
     """``math.atan2(y, x)`` to within ``ATAN_ERR`` (modulo 2 pi: -pi for pi); 0 at (0, 0)."""
     ax, ay = abs(x), abs(y)
@@ -52,7 +52,7 @@ def fast_atan2(y, x):
     return -r if y < 0.0 else r
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def arc_floor(a, err):
     """A lower bound of ``snap_arc(b)`` for every ``b`` within ``err`` of ``a`` (``|a|`` a few
     pi): the wrapped ``a`` less ``err`` (and ``WRAP_SLACK``), or 0 where the wrap or the snap

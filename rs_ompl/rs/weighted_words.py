@@ -44,14 +44,14 @@ NO_STEPS = (0, 0, 0, 0, 0)
 NO_LENGTHS = (0.0, 0.0, 0.0, 0.0, 0.0)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def snap_arc(a):
     """An arc angle in ``[0, 2 pi)``, a hair below 2 pi (``ARC_SNAP``) being 0."""
     a = wrap_arc(a)
     return 0.0 if a > TWO_PI - ARC_SNAP else a
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def gear_changes(n, gears, lengths, start_gear, empty):
     """Gear changes along the first ``n`` segments, counting a first segment in the other gear
     than ``start_gear`` (+1, -1; 0: none); segments of length ``empty`` or less are no motion
@@ -66,7 +66,7 @@ def gear_changes(n, gears, lengths, start_gear, empty):
     return changes
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def word_cost(n, gears, lengths, reverse, cusp, start_gear, empty):
     """Weighted cost of the first ``n`` segments (see :func:`gear_changes`)."""
     total = 0.0
@@ -75,7 +75,7 @@ def word_cost(n, gears, lengths, reverse, cusp, start_gear, empty):
     return total + cusp * gear_changes(n, gears, lengths, start_gear, empty)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _reaches(n, steers, gears, lengths, x, y, phi, total):
     px, py, ph = 0.0, 0.0, 0.0
     for j in range(n):
@@ -84,7 +84,7 @@ def _reaches(n, steers, gears, lengths, x, y, phi, total):
     return math.hypot(px - x, py - y) <= tol and abs(wrap_angle(ph - phi)) <= tol
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def word_floor(n, gears, shortest, reverse, cusp, start_gear):
     """The least cost a word of these gears can have: every path is at least ``shortest``
     long and pays ``cusp`` per gear change of ``gears`` (zero pieces aside: a word whose pieces
@@ -98,13 +98,13 @@ def word_floor(n, gears, shortest, reverse, cusp, start_gear):
     return shortest * (reverse if backward else 1.0) + cusp * changes
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def beaten(bound, best):
     """Whether a word whose cost is at least ``bound`` (up to rounding) cannot beat ``best``."""
     return bound - BOUND_REL * abs(bound) - BOUND_ABS >= best
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def turn_floor(a, same):
     """The least ``t + u`` of two arcs in ``[0, 2 pi)`` whose sum (``same``), else difference,
     is ``a`` modulo 2 pi: the heading the pair of arcs must turn."""
@@ -114,7 +114,7 @@ def turn_floor(a, same):
     return w if same else min(w, TWO_PI - w)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def split_floor(forward, backward, either, shortest, reverse):
     """The least forward + ``reverse`` x backward length of a path at least ``shortest`` long
     with at least ``forward`` forward, ``backward`` backward and ``either`` more in either
@@ -125,7 +125,7 @@ def split_floor(forward, backward, either, shortest, reverse):
                shortest + (reverse - 1.0) * backward - slack)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def offer(best, n, steers, gears, lengths, goal, weights):
     """``best`` or the candidate, whichever is cheaper (the candidate only if it reaches, when
     ``weights[4]``, the check, is on)."""
@@ -135,7 +135,7 @@ def offer(best, n, steers, gears, lengths, goal, weights):
     return best
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def reaches(best, goal):
     """Whether the candidate ``best`` reaches ``goal`` (integrated in closed form)."""
     n, steers, gears, lengths = best[1], best[2], best[3], best[4]
@@ -148,7 +148,7 @@ def reaches(best, goal):
 # --- CSC, one gear ----------------------------------------------------------------------------
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _csc_floor(g, k1, k3, s, h, phi, err, weights):
     """A lower bound of the cost of the word ``k1 S k3`` in gear ``g`` with straight ``s``
     whose direction is ``h`` to within ``err`` (:func:`rs_ompl.rs.weighted_floors.arc_floor`);
@@ -159,7 +159,7 @@ def _csc_floor(g, k1, k3, s, h, phi, err, weights):
     return (1.0 if g > 0 else reverse) * low + cusps
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _csc_floors(k1, k3, goal, v, weights):
     """Lower bounds of the costs of ``k1 S k3`` forward and backward (INF: no such word), from
     :func:`rs_ompl.rs.weighted_floors.fast_atan2` in place of the exact directions."""
@@ -181,7 +181,7 @@ def _csc_floors(k1, k3, goal, v, weights):
             _csc_floor(-1, k1, k3, s, hb, phi, err, weights))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _csc_centres(x, y, v, k1, k3):
     """``(dx, dy)`` from the start's circle of steer ``k1`` to the goal's of steer ``k3``,
     without cancellation (geometric.py)."""
@@ -189,7 +189,7 @@ def _csc_centres(x, y, v, k1, k3):
     return x - k3 * sp, y - k1 * (vers if k1 == k3 else cover)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _csc_lengths(k1, k3, g, goal, v):
     """The lengths of the word ``k1 S k3`` in gear ``g`` (NaN first length: none). The start's
     circle of steer ``k1`` is centred at (0, k1), the goal's of steer ``k3`` at
@@ -209,7 +209,7 @@ def _csc_lengths(k1, k3, g, goal, v):
     return (snap_arc(g * k1 * h), s, snap_arc(g * k3 * (phi - h)), 0.0, 0.0)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _csc_straight(k1, k3, goal, v):
     """The straight of ``k1 S k3`` (NaN: none), as :func:`_csc_lengths` computes it."""
     dx, dy = _csc_centres(goal[0], goal[1], v, k1, k3)
@@ -219,7 +219,7 @@ def _csc_straight(k1, k3, goal, v):
     return math.sqrt(q) if q >= 0.0 else math.nan
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _csc_ceiling(best, goal, v, shortest, weights, floors):
     """``(j, lengths, cost)`` of the CSC word of least floor (``j = 4 [k1 < 0] + 2 [k3 < 0] +
     [g < 0]``, the order of :func:`csc_words`), solved exactly; cost INF if it does not reach
@@ -247,7 +247,7 @@ def _csc_ceiling(best, goal, v, shortest, weights, floors):
     return j0, lengths, c
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def csc_words(best, goal, v, shortest, weights):
     """The 8 one-gear CSC words, in the order k1, k3, g (each in (1, -1)); the word of least
     floor first (:func:`_csc_ceiling`), so that the others are mostly skipped by their floors
@@ -292,7 +292,7 @@ def csc_words(best, goal, v, shortest, weights):
 # --- CCC, every gear pattern, both middle circles --------------------------------------------
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _ccc_live(best, k1, ax, ay, dx, dy, phi, shortest, weights):
     """Whether some gear pattern of the CCC words with these circles (see :func:`ccc_words`)
     may beat ``best``: its gear floor (:func:`word_floor`) and the cost of its arcs' floors
@@ -319,7 +319,7 @@ def _ccc_live(best, k1, ax, ay, dx, dy, phi, shortest, weights):
     return False
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def ccc_words(best, goal, v, shortest, weights):
     """The 16 CCC words ``k1 -k1 k1`` with gears ``g1 g2 g3``, both solutions of each: the
     middle circle is 2 from the start's and the goal's circle of steer ``k1``, on either side;
@@ -363,7 +363,7 @@ def ccc_words(best, goal, v, shortest, weights):
     return best
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def cost_weights(reverse, cusp, start_gear, empty, check):
     """The weights tuple of the kernels (unit radius): ``(reverse, cusp, start_gear, empty,
     check)``; ``check`` False: :func:`offer` takes a cheaper candidate without integrating it
