@@ -163,6 +163,23 @@ def _from_goal(x0, y0, t0, x1, y1, t1):
     return wrap_angle(t1) < wrap_angle(t0)
 
 
+@njit(cache=True, inline="always")
+def solve_in_frame(x0, y0, t0, x1, y1, t1, radius, canonical):
+    """:func:`solve` of a pair inside the domain, and the goal it solved for: ``(type, code,
+    length, l0..l4, evaluated, phi_q1, from_goal, (x, y, phi), (sin, cos) of phi / 2)``, the
+    goal in the frame of the pose it solved from (:func:`relative_goal`, bit for bit): the
+    start's unless ``from_goal``."""
+    flip = canonical and _from_goal(x0, y0, t0, x1, y1, t1)
+    if flip:
+        x0, y0, t0, x1, y1, t1 = x1, y1, t1, x0, y0, t0
+    x, y, phi = relative_goal(x0, y0, t0, x1, y1, t1, radius)
+    qx, qy, qphi, code, hs, hc = reduce_to_q1(x, y, phi)
+    k, length, l0, l1, l2, l3, l4, n = solve_q1(qx, qy, qphi, hs, hc, True)
+    # reduce_to_q1 took the half angle of -|phi|: sin is odd (bit for bit), cos even
+    return (k, code, length, l0, l1, l2, l3, l4, n, qphi, flip, (x, y, phi),
+            (-hs if phi > 0.0 else hs, hc))
+
+
 @njit("Tuple((int64, int64, float64, float64, float64, float64, float64, float64, int64,"
       " float64, boolean))" + _SCALAR_SIG + ", boolean)", cache=True)
 def solve(x0, y0, t0, x1, y1, t1, radius, canonical):
@@ -175,13 +192,8 @@ def solve(x0, y0, t0, x1, y1, t1, radius, canonical):
     """
     if not in_domain(x0, y0, t0, x1, y1, t1, radius):
         return 0, 0, math.nan, 0.0, 0.0, 0.0, 0.0, 0.0, 0, math.nan, False
-    flip = canonical and _from_goal(x0, y0, t0, x1, y1, t1)
-    if flip:
-        x0, y0, t0, x1, y1, t1 = x1, y1, t1, x0, y0, t0
-    x, y, phi = relative_goal(x0, y0, t0, x1, y1, t1, radius)
-    qx, qy, qphi, code, hs, hc = reduce_to_q1(x, y, phi)
-    k, length, l0, l1, l2, l3, l4, n = solve_q1(qx, qy, qphi, hs, hc, True)
-    return k, code, length, l0, l1, l2, l3, l4, n, qphi, flip
+    r = solve_in_frame(x0, y0, t0, x1, y1, t1, radius, canonical)
+    return r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8], r[9], r[10]
 
 
 @njit("float64" + _SCALAR_SIG + ", boolean)", cache=True)

@@ -30,7 +30,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .geometric import in_domain, relative_goal, solve
+from .geometric import in_domain, relative_goal, solve_in_frame
 from .jit import KERNEL_SOURCES
 from .metrics import EMPTY_LENGTH
 from .weighted_cusps import cusp_arc, other_words
@@ -43,6 +43,7 @@ from .weighted_words import (
     csc_words,
     gear_changes,
     reaches,
+    surely_reaches,
     word_cost,
 )
 from .words import COUNT, GEAR, INDEX, STEER
@@ -55,9 +56,12 @@ __all__ = ["cusp_arc", "weighted_many", "weighted_solve"]
 
 @njit(cache=True, inline="always")
 def _seed(x0, y0, t0, x1, y1, t1, radius):
-    """The geometric kernel's shortest path as ``(length, n, steers, gears, lengths)``."""
-    k, code, length, l0, l1, l2, l3, l4, _, _, flip = solve(x0, y0, t0, x1, y1, t1, radius,
-                                                            True)
+    """The geometric kernel's shortest path as ``(length, n, steers, gears, lengths)``, and
+    ``(flip, goal, half)``: the goal the kernel solved for and the sine and cosine of half its
+    heading, in the start's frame unless ``flip`` (:func:`rs_ompl.rs.geometric.solve_in_frame`).
+    """
+    k, code, length, l0, l1, l2, l3, l4, _, _, flip, goal, half = solve_in_frame(
+        x0, y0, t0, x1, y1, t1, radius, True)
     f = 1 if flip else 0
     n = COUNT[k, code, f]
     ls = (l0, l1, l2, l3, l4)
@@ -66,8 +70,20 @@ def _seed(x0, y0, t0, x1, y1, t1, radius):
                ls[ix[4]] if n > 4 else 0.0)
     st = STEER[k, code, f]
     gr = GEAR[k, code, f]
-    return (length, n, (st[0], st[1], st[2], st[3], st[4]), (gr[0], gr[1], gr[2], gr[3], gr[4]),
-            lengths)
+    return ((length, n, (st[0], st[1], st[2], st[3], st[4]), (gr[0], gr[1], gr[2], gr[3], gr[4]),
+             lengths), (flip, goal, half))
+
+
+@njit(cache=True, inline="always")
+def _goal(x0, y0, t0, x1, y1, t1, radius, frame):
+    """The goal in the start's frame and ``(sin, 1 - cos, 1 + cos)`` of its heading: the
+    seed's (``frame`` from :func:`_seed`) unless the kernel solved from the goal."""
+    flip, goal, half = frame
+    if flip:
+        goal = relative_goal(x0, y0, t0, x1, y1, t1, radius)
+        half = (math.sin(0.5 * goal[2]), math.cos(0.5 * goal[2]))
+    hs, hc = half
+    return goal, (2.0 * hs * hc, 2.0 * hs * hs, 2.0 * hc * hc)
 
 
 def _build_search(sources: int):
@@ -81,8 +97,9 @@ def _build_search(sources: int):
         answer is the kernel's shortest path (``seed``), which needs no check; ``goal`` in the
         start's frame (zeros if the seed ended the search at once); ``sources`` makes part of
         its cache key (a closure variable), as in :func:`weighted_solve`."""
+        frame = (True, (0.0, 0.0, 0.0), (0.0, 1.0))  # (flip, goal, half): none yet
         if seed and sources >= 0:
-            shortest, n, steers, gears, lengths = _seed(x0, y0, t0, x1, y1, t1, radius)
+            (shortest, n, steers, gears, lengths), frame = _seed(x0, y0, t0, x1, y1, t1, radius)
             best = (word_cost(n, gears, lengths, weights[0], weights[1], weights[2], weights[3]),
                     n, steers, gears, lengths)
             done = best[0] <= word_cost(n, gears, lengths, 1.0, 0.0, weights[2], weights[3]) and \
@@ -92,10 +109,7 @@ def _build_search(sources: int):
             shortest, done, best = 0.0, False, (INF, 0, NO_STEPS, NO_STEPS, NO_LENGTHS)
         first, goal = best[0], (0.0, 0.0, 0.0)
         if not done:
-            x, y, phi = relative_goal(x0, y0, t0, x1, y1, t1, radius)
-            hs, hc = math.sin(0.5 * phi), math.cos(0.5 * phi)
-            v = (2.0 * hs * hc, 2.0 * hs * hs, 2.0 * hc * hc)  # sin, 1 - cos, 1 + cos of phi
-            goal = (x, y, phi)
+            goal, v = _goal(x0, y0, t0, x1, y1, t1, radius, frame)
             best = csc_words(best, goal, v, shortest, weights)
             best = ccc_words(best, goal, v, shortest, weights)
             if shortest + weights[1] < best[0]:  # every other word changes gear at least once
@@ -123,13 +137,14 @@ def _build(sources: int):
             return (math.nan, 0, NO_STEPS, NO_STEPS, NO_LENGTHS)
         empty = EMPTY_LENGTH / radius
         # the search takes cheaper candidates unchecked, then checks the one it ends with
-        # (:func:`reaches`); if that one misses the goal, it searches again checking each one
+        # (:func:`reaches`, unless no arc of it is 0: :func:`surely_reaches`); if that one
+        # misses the goal, it searches again checking each one
         # as it comes, as before: both give the same answer when the first one reaches (every
         # bound skips only what cannot beat the best, so an unchecked best skips no more than
         # the answer itself would)
         weights = cost_weights(reverse, cusp / radius, start_gear, empty, False)  # unit radius
         best, seeded, goal = search(x0, y0, t0, x1, y1, t1, radius, weights, seed)
-        if not seeded and not reaches(best, goal):
+        if not seeded and not (surely_reaches(best) or reaches(best, goal)):
             weights = cost_weights(reverse, cusp / radius, start_gear, empty, True)
             best = search(x0, y0, t0, x1, y1, t1, radius, weights, seed)[0]
         ls = best[4]

@@ -136,6 +136,23 @@ def offer(best, n, steers, gears, lengths, goal, weights):
 
 
 @njit(cache=True, inline="always")
+def surely_reaches(best):
+    """Whether the candidate ``best`` reaches its goal without integrating it: every arc is
+    above 0. Each family's closed form puts its pieces on circles and tangents that meet the
+    goal to rounding however ill-conditioned it is (an inner tangent's ``s = sqrt(d^2 - 4)``,
+    a middle circle at ``d`` near 4, an ``acos`` near 1: they make the lengths sensitive to the
+    goal, not the end of the word they give), a few ulps of the goal and the lengths, far
+    inside :func:`reaches`' tolerance; only an arc moved to 0 (``wrap_arc``'s ``ANGLE_TOL``,
+    :func:`snap_arc`'s ``ARC_SNAP``) moves the end by more. Such a word is checked
+    (``tests/test_weighted_reach.py``)."""
+    n, steers, lengths = best[1], best[2], best[4]
+    for j in range(n):
+        if steers[j] != 0 and not lengths[j] > 0.0:
+            return False
+    return True
+
+
+@njit(cache=True, inline="always")
 def reaches(best, goal):
     """Whether the candidate ``best`` reaches ``goal`` (integrated in closed form)."""
     n, steers, gears, lengths = best[1], best[2], best[3], best[4]
