@@ -1,6 +1,12 @@
 """The candidate words of weighted steering (:mod:`rs_ompl.rs.weighted`), each solved in closed
 form at unit radius in the start's frame and priced by forward + ``reverse`` x backward +
-``cusp`` x gear changes; ``best`` tuples are ``(cost, count, steers, gears, lengths)``."""
+``cusp`` x gear changes; ``best`` tuples are ``(cost, count, steers, gears, lengths)``.
+
+The functions here, in :mod:`~rs_ompl.rs.weighted_floors` and :mod:`~rs_ompl.rs.weighted_cusps`
+are plain ``@njit``, not numba's ``inline="always"`` (as in :mod:`~rs_ompl.rs.table3`): numba's
+inlining made the search one function too large to compile on a first run (a cold
+``weighted_solve`` took 486 s of CPU and 1.6 GB, plain 95 s; LLVM inlines them anyway;
+``docs/reports/2026-12-17-weighted-steering.md``, "Cold compile")."""
 
 from __future__ import annotations
 
