@@ -45,7 +45,7 @@ def test_every_listed_file_exists():
 # The searches whose helpers must stay plain ``@njit``: numba's ``inline="always"`` made each
 # one function too large to compile on a first run (``weighted_solve`` 486 s of CPU against
 # 95 s plain; ``warm_up()`` 1603 s against 147 s; docs/reports/2026-12-17-weighted-steering.md
-# and 2026-12-17-cold-start.md). LLVM still inlines what pays.
+# and 2026-12-17-cold-start.md).
 PLAIN_NJIT = ("geometric.py", "table3.py", "weighted.py", "weighted_words.py",
               "weighted_floors.py", "weighted_cusps.py")
 

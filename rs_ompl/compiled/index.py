@@ -218,11 +218,12 @@ def nearest_k(grid, head, nxt, poses, q, radius, k, out, dist, cand, cand_lb, co
             for i in range(i_from, i_to + 1, step):
                 if i < i_lo or i > i_hi or cell_gap(grid, i, kk, q[0], q[1]) > bound:
                     continue
+                # an empty list is skipped before the call (a call costs its arrays'
+                # reference counts, and most lists of a young tree are empty)
                 for h in range(HEADING_BINS):
                     v = head[(kk * nx + i) * HEADING_BINS + h]
-                    if v >= 0 and gaps[h] <= bound:  # (a call per empty list costs its
+                    if v >= 0 and gaps[h] <= bound:
                         m = _bounded(v, nxt, poses, q, radius, bound, cand, cand_lb, m)
-                        # arrays' reference counts: most lists of a young tree are empty)
         while m > 0:  # the candidate of least bound next
             lb, v, m = heap_pop(cand_lb, cand, m)
             if lb > bound:

@@ -352,9 +352,10 @@ def run_chunk(t, p, obs, bounds, goals, table, iterations):
         t.ints[ITER] += 1
         _sample(t.sample, t.rng, t.ints, p, bounds, goals)
         q = t.sample
+        # the nearest vertex into near's scratch (free until near fills it): no allocation
         nearest_k(t.grid, t.cell_head, t.cell_next, t.poses, q, p[RADIUS], 1, t.nbh, t.nbh_d,
-                  t.cand, t.cand_lb, t.ints[SOLVES:SOLVES + 1])  # (into the scratch of near:
-        nv, d = t.nbh[0], t.nbh_d[0]  # free until near fills it; no arrays allocated)
+                  t.cand, t.cand_lb, t.ints[SOLVES:SOLVES + 1])
+        nv, d = t.nbh[0], t.nbh_d[0]
         steered = d > p[RANGE]
         if steered:
             x, y, h = curve_pose_kernel(t.poses[nv, 0], t.poses[nv, 1], t.poses[nv, 2], q[0],

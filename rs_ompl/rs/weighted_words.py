@@ -5,8 +5,9 @@ form at unit radius in the start's frame and priced by forward + ``reverse`` x b
 The functions here, in :mod:`~rs_ompl.rs.weighted_floors` and :mod:`~rs_ompl.rs.weighted_cusps`
 are plain ``@njit``, not numba's ``inline="always"`` (as in :mod:`~rs_ompl.rs.table3`): numba's
 inlining made the search one function too large to compile on a first run (a cold
-``weighted_solve`` took 486 s of CPU and 1.6 GB, plain 95 s; LLVM inlines them anyway;
-``docs/reports/2026-12-17-weighted-steering.md``, "Cold compile")."""
+``weighted_solve`` took 486 s of CPU and 1.6 GB, plain 95 s; plain alone was about 10 % slower
+per pair, won back by reusing the seed's goal frame; ``docs/reports/2026-12-17-weighted-
+steering.md``, "Seventh session: the cold compile")."""
 
 from __future__ import annotations
 
