@@ -1,9 +1,10 @@
 """The compiled RRT* beside OMPL's RRT* on our space and a C++ anchor, side by side; with
-``--configs rs-prmstar prmstar``, the compiled PRM* beside OMPL's PRM* on our space.
+``--configs rs-prmstar prmstar``, the compiled PRM* beside OMPL's PRM* on our space; with
+``--configs rs-rrtconnect rrtconnect``, the compiled RRT-Connect beside OMPL's.
 
     nice -n 10 python benchmarks/compiled_planners.py [--seeds 1 2 3 4 5] [--time 2]
         [--scenes NAME ...] [--tpcap DIR] [--iterations N] [--rs-source FILE]
-        [--configs rs-rrtstar rrtstar cpp rs-prmstar prmstar]
+        [--configs rs-rrtstar rrtstar cpp rs-prmstar prmstar rs-rrtconnect rrtconnect]
         [--out benchmarks/results/compiled_planners.json]
 
 Per scene (the bundled ones, and TPCAP cases 1-12 from ``--tpcap``) and seed, one process per
@@ -15,6 +16,10 @@ run, configurations interleaved so that they share the machine's load:
   ``cost=None`` (the path length: ``rs-prmstar`` minimises nothing else); their iterations
   are roadmap iterations (OMPL's count its expansion steps too), their vertices the
   roadmap's milestones;
+* ``rs-rrtconnect`` and ``rrtconnect``: the compiled RRT-Connect and OMPL's RRTConnect on our
+  space; both stop at their first solution (its time is the run's), and OMPL's counts no
+  iterations, so they are compared by time to the first solution, vertices per second and
+  success;
 * ``cpp``: ``benchmarks/cpp/rrtstar_anchor.cpp``, OMPL's RRT* with OMPL's
   ``ReedsSheppStateSpace`` (motions cut at the path step along their Reeds-Shepp length, as
   ours: see the source) and a separating-axis footprint test in C++, built here when
@@ -48,10 +53,12 @@ import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-CONFIGS = ("rs-rrtstar", "rrtstar", "cpp", "rs-prmstar", "prmstar")
+CONFIGS = ("rs-rrtstar", "rrtstar", "cpp", "rs-prmstar", "prmstar", "rs-rrtconnect",
+           "rrtconnect")
 DEFAULT_CONFIGS = ("rs-rrtstar", "rrtstar", "cpp")
 # each compiled planner and the configurations its speed is compared with
-PAIRS = {"rs-rrtstar": ("rrtstar", "cpp"), "rs-prmstar": ("prmstar",)}
+PAIRS = {"rs-rrtstar": ("rrtstar", "cpp"), "rs-prmstar": ("prmstar",),
+         "rs-rrtconnect": ("rrtconnect",)}
 OMPL_HEADERS = Path("/usr/include/ompl-1.5")
 EQUAL_ITERATIONS_TIME = 600.0
 
@@ -84,9 +91,11 @@ def _warm(scene) -> None:
     core.set_goals([scene.goal])
     core.run(lambda: False, max_iterations=20)
     world.any_invalid(curve_samples(scene.start, scene.goal, r, 0.1))
+    from rs_ompl.compiled.connect_core import warm_up as warm_connect
     from rs_ompl.compiled.prm_core import warm_up
 
     warm_up()
+    warm_connect()
 
 
 def _run_plan(scene_file: str, planner: str, seed: int, time_limit: float,
@@ -195,6 +204,34 @@ def _median(values):
     return values[n // 2] if n % 2 else 0.5 * (values[n // 2 - 1] + values[n // 2])
 
 
+def longer_p(ours: list, theirs: list) -> float | None:
+    """One-sided Mann-Whitney U test (normal approximation, ties corrected, no continuity
+    correction: within 0.02 of the exact test on 6 against 6 values): the p-value of
+    "our lengths are stochastically longer than theirs" (small: ours longer); ``None`` with
+    fewer than 5 values on a side."""
+    ours = [v for v in ours if v is not None and math.isfinite(v)]
+    theirs = [v for v in theirs if v is not None and math.isfinite(v)]
+    n1, n2 = len(ours), len(theirs)
+    if n1 < 5 or n2 < 5:
+        return None
+    pooled = sorted(ours + theirs)
+    rank, ties, i = {}, 0.0, 0
+    while i < len(pooled):
+        j = i
+        while j + 1 < len(pooled) and pooled[j + 1] == pooled[i]:
+            j += 1
+        rank[pooled[i]] = (i + j) / 2.0 + 1.0
+        ties += (j - i + 1) ** 3 - (j - i + 1)
+        i = j + 1
+    u = sum(rank[v] for v in ours) - n1 * (n1 + 1) / 2.0
+    n = n1 + n2
+    sigma = math.sqrt(n1 * n2 / 12.0 * ((n + 1) - ties / (n * (n - 1))))
+    if sigma == 0:
+        return 0.5
+    z = (u - n1 * n2 / 2.0) / sigma
+    return 0.5 * math.erfc(z / math.sqrt(2.0))
+
+
 def summary(rows: list[dict]) -> list[dict]:
     """Per scene and configuration: medians over seeds and the success count; the ratios of
     the compiled planner's iterations per second to the others'."""
@@ -219,6 +256,17 @@ def summary(rows: list[dict]) -> list[dict]:
                     if base and theirs:
                         tag = "" if mine == "rs-rrtstar" else f"{mine}_"
                         entry[f"{tag}{key}_ratio_vs_{other}"] = base / theirs
+            for other in others:
+                lengths = [[r.get("length") for r in rows if r["scene"] == scene
+                            and r["config"] == c and "error" not in r] for c in (mine, other)]
+                p = longer_p(*lengths)
+                if p is not None:
+                    entry[f"{mine}_longer_p_vs_{other}"] = p
+            for other in others:  # how many times sooner the first solution came
+                base = entry.get(mine, {}).get("median_first_solution_time")
+                theirs = entry.get(other, {}).get("median_first_solution_time")
+                if base and theirs:
+                    entry[f"{mine}_first_solution_speedup_vs_{other}"] = theirs / base
         out.append(entry)
     return out
 

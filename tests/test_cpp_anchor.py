@@ -113,3 +113,25 @@ def test_the_anchor_checks_motions_at_the_worlds_path_step(bench, anchor, tmp_pa
     for i in accepted:
         m = motions[i]
         assert not bare.any_invalid(curve_samples(m[:3], m[3:], r, 0.005)), m
+
+
+def test_longer_p_is_near_the_exact_permutation_test(bench):
+    """The benchmark's one-sided Mann-Whitney p-value (normal approximation) against the exact
+    permutation distribution of U over every split of the pooled lengths (ties included)."""
+    import itertools
+
+    rng = np.random.default_rng(4)
+    for shift in (-1.0, 0.0, 0.5, 1.5):
+        ours = list(np.round(rng.normal(10 + shift, 1, 6), 1))
+        theirs = list(np.round(rng.normal(10, 1, 6), 1))
+        pooled = ours + theirs
+
+        def u(sample, rest):
+            return sum((a > b) + 0.5 * (a == b) for a in sample for b in rest)
+
+        seen = u(ours, theirs)
+        splits = list(itertools.combinations(range(12), 6))
+        at_least = sum(u([pooled[i] for i in s], [pooled[i] for i in range(12) if i not in s])
+                       >= seen for s in splits)
+        assert bench.longer_p(ours, theirs) == pytest.approx(at_least / len(splits), abs=0.02)
+    assert bench.longer_p([1.0] * 4, [2.0] * 9) is None

@@ -59,6 +59,14 @@ class RRTstarSettings:
             raise TypeError(f"cost must be a rs_ompl.Cost, got {self.cost!r}")
 
 
+def tree_grid(bounds: np.ndarray, turning_radius: float) -> np.ndarray:
+    """The vertex grid of a tree over ``bounds`` (cells of :data:`GRID_CELL_RADII` turning
+    radii, at most :data:`MAX_GRID_CELLS` of them)."""
+    xmin, xmax, ymin, ymax = bounds
+    area = (xmax - xmin) * (ymax - ymin)
+    return grid_of(bounds, max(GRID_CELL_RADII * turning_radius, math.sqrt(area / MAX_GRID_CELLS)))
+
+
 def r_rrt(rewire_factor: float, measure: float, dimension: int = 3) -> float:
     """OMPL's ``RRTstar::calculateRewiringLowerBounds`` (r-disc): ``rewire_factor * (2 (1 + 1/d)
     measure / unit_ball(d))^(1/d)``; SE(2) has ``d = 3`` and measure ``area * 2 pi``."""
@@ -91,8 +99,7 @@ class RRTstarCore:
                                 1.0 / dimension, settings.goal_threshold,
                                 settings.cost_threshold, settings.cost.reverse, settings.cost.cusp,
                                 1.0 if settings.backwards else 0.0])
-        cell = max(GRID_CELL_RADII * turning_radius, math.sqrt(area / MAX_GRID_CELLS))
-        self._grid = grid_of(self.bounds, cell)
+        self._grid = tree_grid(self.bounds, turning_radius)
         self._seed = seed
         self.goals = np.zeros((0, 3))
         self.fcl_calls = 0

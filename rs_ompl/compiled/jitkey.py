@@ -24,10 +24,10 @@ from numba.core.caching import FunctionCache
 from ..rs.jit import KERNEL_SOURCES, sources_hash
 
 _PACKAGE = Path(__file__).resolve().parents[1]
-FILES = ("world/collision.py", "world/prefilter.py", "compiled/curve_check.py",
-         "compiled/footprint.py", "compiled/heap.py", "compiled/index.py", "compiled/jitkey.py",
-         "compiled/kernel.py", "compiled/pricing.py", "compiled/prm.py", "compiled/prm_search.py",
-         "rs/word_summary.py")
+FILES = ("world/collision.py", "world/prefilter.py", "compiled/connect.py",
+         "compiled/curve_check.py", "compiled/footprint.py", "compiled/heap.py",
+         "compiled/index.py", "compiled/jitkey.py", "compiled/kernel.py", "compiled/pricing.py",
+         "compiled/prm.py", "compiled/prm_search.py", "rs/word_summary.py")
 # the math layer's compiled files are hashed by rs.jit already
 COMPILED_SOURCES = sources_hash(_PACKAGE / name for name in FILES) ^ KERNEL_SOURCES
 

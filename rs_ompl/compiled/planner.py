@@ -31,7 +31,8 @@ FIXED_OPTIONS = {"use_k_nearest": 0, "delay_collision_checking": 1, "tree_prunin
                  "informed_sampling": 0, "sample_rejection": 0, "new_state_rejection": 0}
 
 
-def _truthy(value) -> int:
+def flag_value(value) -> int:
+    """0 or 1 from an option value given as a number or a string (ValueError otherwise)."""
     text = str(value).strip().lower()
     if text in ("1", "true"):
         return 1
@@ -70,7 +71,7 @@ class ReedsSheppRRTstar(CompiledPlanner):
             elif name == "seed":
                 self.seed = int(value)
             elif name in FIXED_OPTIONS:
-                if _truthy(value) != FIXED_OPTIONS[name]:
+                if flag_value(value) != FIXED_OPTIONS[name]:
                     raise ValueError(f"params: {name}={value} is not offered by the compiled "
                                      f"planners (fixed at {FIXED_OPTIONS[name]})")
         self._core = None

@@ -229,7 +229,7 @@ def warm_up() -> None:
     (a tiny problem: one box, 30 iterations, a motion FCL has to answer, one search)."""
     if _WARM:
         return
-    core = PRMstarCore(_warm_obstacles(), (0.0, 10.0, 0.0, 10.0), 1.0, 0.1, 1,
+    core = PRMstarCore(warm_obstacles(), (0.0, 10.0, 0.0, 10.0), 1.0, 0.1, 1,
                        lambda pose: False)
     core.add_start((2.0, 2.0, 0.0))
     core.add_goal((8.0, 8.0, 0.0))
@@ -237,7 +237,7 @@ def warm_up() -> None:
     _WARM.append(True)
 
 
-def _warm_obstacles() -> Obstacles:
+def warm_obstacles() -> Obstacles:
     """A 10 m square with one box, as the compiled checks see it."""
     from ..world.collision import World
     from ..world.scene import scene_from_dict

@@ -12,7 +12,8 @@ PLANNERS = {
 }
 # The planners of rs_ompl.compiled (their whole loop compiled; ob.Planner subclasses), on our
 # space ("geometric") only: they plan on our metric and curves.
-COMPILED_PLANNERS = {"rs-rrtstar": "RSRRTstar", "rs-prmstar": "RSPRMstar"}
+COMPILED_PLANNERS = {"rs-rrtstar": "RSRRTstar", "rs-prmstar": "RSPRMstar",
+                     "rs-rrtconnect": "RSRRTConnect"}
 PLANNERS.update(COMPILED_PLANNERS)
 # Planners that minimise the path length only: plan(cost=...) must be None (or Cost()).
 LENGTH_ONLY_PLANNERS = ("rs-prmstar",)
