@@ -249,8 +249,10 @@ def test_cache_key_carries_the_sources_hash():
                                 cpu_target.target_context.codegen())[-1] == COMPILED_SOURCES
 
 
-def _simple_setup(name="parallel-parking", step=0.0436):
-    from rs_ompl.compiled.planner import ReedsSheppRRTstar
+def simple_setup(make_planner, name="parallel-parking", objective=True):
+    """SimpleSetup on our space for a bundled scene, its validity checker the world's, and the
+    planner ``make_planner(si, world)`` set up; ``(ss, planner, ob)`` (also used by
+    tests/test_compiled_prm.py and tests/test_compiled_connect.py)."""
     from rs_ompl.ompl_plugin.compat import ob, og, set_pose
     from rs_ompl.planning.problem import make_space
 
@@ -266,12 +268,24 @@ def _simple_setup(name="parallel-parking", step=0.0436):
         set_pose(state(), pose)
         ends.append(state)
     ss.setStartAndGoalStates(*ends)
-    ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(ss.getSpaceInformation()))
-    planner = ReedsSheppRRTstar(ss.getSpaceInformation(), world, step)
-    planner.set_params({"range": 4.5, "goal_bias": 0.2, "seed": 3})
+    if objective:
+        ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(
+            ss.getSpaceInformation()))
+    planner = make_planner(ss.getSpaceInformation(), world)
     ss.setPlanner(planner)
     ss.setup()
     return ss, planner, ob
+
+
+def _simple_setup(name="parallel-parking", step=0.0436):
+    from rs_ompl.compiled.planner import ReedsSheppRRTstar
+
+    def make(si, world):
+        planner = ReedsSheppRRTstar(si, world, step)
+        planner.set_params({"range": 4.5, "goal_bias": 0.2, "seed": 3})
+        return planner
+
+    return simple_setup(make, name)
 
 
 def test_planner_in_simple_setup_solves_and_stops_on_its_condition():

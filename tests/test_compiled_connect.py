@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 import pytest
+from test_compiled import simple_setup
 
 from rs_ompl.compiled import connect as C
 from rs_ompl.compiled.connect_core import RRTConnectCore
@@ -187,26 +188,13 @@ def test_bad_settings_and_problems_are_refused():
 
 def _simple_setup(name="three-point-turn"):
     from rs_ompl.compiled.connect_planner import ReedsSheppRRTConnect
-    from rs_ompl.ompl_plugin.compat import ob, og, set_pose
-    from rs_ompl.planning.problem import make_space
 
-    scene = load_any(resolve_scene(name))
-    world = World(scene, padding=0.05)
-    space = make_space("geometric", scene)
-    ss = og.SimpleSetup(space)
-    ss.setStateValidityChecker(ob.StateValidityCheckerFn(
-        lambda s: world.is_valid((s.getX(), s.getY(), s.getYaw()))))
-    ends = []
-    for pose in (scene.start, scene.goal):
-        state = ob.State(space)
-        set_pose(state(), pose)
-        ends.append(state)
-    ss.setStartAndGoalStates(*ends)
-    planner = ReedsSheppRRTConnect(ss.getSpaceInformation(), world, STEP)
-    planner.set_params({"range": 4.5, "seed": 3, "goal_bias": 0.2})  # goal_bias: not its own
-    ss.setPlanner(planner)
-    ss.setup()
-    return ss, planner, ob
+    def make(si, world):
+        planner = ReedsSheppRRTConnect(si, world, STEP)
+        planner.set_params({"range": 4.5, "seed": 3, "goal_bias": 0.2})  # goal_bias: not its own
+        return planner
+
+    return simple_setup(make, name, objective=False)
 
 
 def test_planner_in_simple_setup_and_its_planner_data():

@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+from test_compiled import simple_setup
 
 from rs_ompl.compiled import kernel as K
 from rs_ompl.compiled.index import grid_of, nearest_k
@@ -250,30 +251,13 @@ def test_a_weighted_cost_is_refused():
 
 def _simple_setup(name="parallel-parking", step=0.0436):
     from rs_ompl.compiled.prm_planner import ReedsSheppPRMstar
-    from rs_ompl.ompl_plugin.compat import ob, og, set_pose
-    from rs_ompl.planning.problem import make_space
-    from rs_ompl.world.bundled import resolve_scene
-    from rs_ompl.world.collision import World
-    from rs_ompl.world.scene import load_any
 
-    scene = load_any(resolve_scene(name))
-    world = World(scene, padding=0.05)
-    space = make_space("geometric", scene)
-    ss = og.SimpleSetup(space)
-    ss.setStateValidityChecker(ob.StateValidityCheckerFn(
-        lambda s: world.is_valid((s.getX(), s.getY(), s.getYaw()))))
-    ends = []
-    for pose in (scene.start, scene.goal):
-        state = ob.State(space)
-        set_pose(state(), pose)
-        ends.append(state)
-    ss.setStartAndGoalStates(*ends)
-    ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(ss.getSpaceInformation()))
-    planner = ReedsSheppPRMstar(ss.getSpaceInformation(), world, step)
-    planner.set_params({"seed": 3})
-    ss.setPlanner(planner)
-    ss.setup()
-    return ss, planner, ob
+    def make(si, world):
+        planner = ReedsSheppPRMstar(si, world, step)
+        planner.set_params({"seed": 3})
+        return planner
+
+    return simple_setup(make, name)
 
 
 def test_planner_in_simple_setup():

@@ -75,6 +75,27 @@ class CompiledPlanner(ob.Planner):
         self._starts = 0
         self._data_states = []
 
+    def _read_starts(self, pdef) -> None:
+        """The start states added to ``pdef`` since the last call, the valid ones (in bounds)
+        handed to the core's ``add_start``, as OMPL's ``PlannerInputStates::nextStart``."""
+        si = self.getSpaceInformation()
+        while self._starts < pdef.getStartStateCount():
+            state = pdef.getStartState(self._starts)
+            self._starts += 1
+            if si.satisfiesBounds(state) and si.isValid(state):
+                self._core.add_start(self._space.pose(state))
+
+    def _goal_states(self, pdef) -> list:
+        """The states of ``pdef``'s goal (a ``GoalState`` or ``GoalStates``; TypeError for
+        other goals)."""
+        goal = pdef.getGoal()
+        if hasattr(goal, "getStateCount"):
+            return [goal.getState(i) for i in range(goal.getStateCount())]
+        if hasattr(goal, "getState"):
+            return [goal.getState()]
+        raise TypeError(f"goal: {self.getName()} needs a GoalState or GoalStates, got "
+                        f"{type(goal).__name__}")
+
     def _state(self, pose):
         """An OMPL state of this space at ``pose``."""
         state = ob.State(self._space)

@@ -17,7 +17,7 @@ import numpy as np
 
 from . import connect as C
 from . import kernel as K
-from .core import CHUNK_SECONDS, FIRST_CHUNK, tree_grid
+from .core import FIRST_CHUNK, next_chunk, tree_grid
 from .footprint import Obstacles, answer_pending, fcl_table
 
 
@@ -140,8 +140,7 @@ class RRTConnectCore:
                 self._reserve(2 * self.start_tree.poses.shape[0])
             elapsed = time.perf_counter() - t0
             if outcome == C.DONE and done > 0:
-                rate = done / max(elapsed, 1e-6)
-                self._chunk = int(min(max(rate * CHUNK_SECONDS, 8), 1 << 20))
+                self._chunk = next_chunk(done, elapsed)
         return outcome
 
     def meeting(self) -> tuple[int, int] | None:

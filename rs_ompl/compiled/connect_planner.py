@@ -77,20 +77,9 @@ class ReedsSheppRRTConnect(CompiledPlanner):
     def _read_problem(self, pdef) -> None:
         """New start states, and the valid goal states, from the problem definition."""
         si = self.getSpaceInformation()
-        while self._starts < pdef.getStartStateCount():
-            state = pdef.getStartState(self._starts)
-            self._starts += 1
-            if si.satisfiesBounds(state) and si.isValid(state):
-                self._core.add_start(self._space.pose(state))
-        goal = pdef.getGoal()
-        if hasattr(goal, "getStateCount"):
-            states = [goal.getState(i) for i in range(goal.getStateCount())]
-        elif hasattr(goal, "getState"):
-            states = [goal.getState()]
-        else:
-            raise TypeError(f"goal: {self.getName()} needs a GoalState or GoalStates, got "
-                            f"{type(goal).__name__}")
-        poses = [self._space.pose(s) for s in states if si.satisfiesBounds(s) and si.isValid(s)]
+        self._read_starts(pdef)
+        poses = [self._space.pose(s) for s in self._goal_states(pdef)
+                 if si.satisfiesBounds(s) and si.isValid(s)]
         self._core.set_goals(np.array(poses, dtype=float).reshape(-1, 3))
 
     def solve(self, ptc):

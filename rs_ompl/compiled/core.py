@@ -59,6 +59,13 @@ class RRTstarSettings:
             raise TypeError(f"cost must be a rs_ompl.Cost, got {self.cost!r}")
 
 
+def next_chunk(done: int, elapsed: float) -> int:
+    """Iterations for the next chunk after ``done`` took ``elapsed`` seconds: about
+    :data:`CHUNK_SECONDS` of work at that rate (8 to 2**20)."""
+    rate = done / max(elapsed, 1e-6)
+    return int(min(max(rate * CHUNK_SECONDS, 8), 1 << 20))
+
+
 def tree_grid(bounds: np.ndarray, turning_radius: float) -> np.ndarray:
     """The vertex grid of a tree over ``bounds`` (cells of :data:`GRID_CELL_RADII` turning
     radii, at most :data:`MAX_GRID_CELLS` of them)."""
@@ -169,8 +176,7 @@ class RRTstarCore:
                 break
             elapsed = time.perf_counter() - t0
             if outcome == K.DONE and done > 0:
-                rate = done / max(elapsed, 1e-6)
-                self._chunk = int(min(max(rate * CHUNK_SECONDS, 8), 1 << 20))
+                self._chunk = next_chunk(done, elapsed)
         return outcome
 
     def answer_pending(self) -> None:

@@ -94,21 +94,10 @@ class ReedsSheppRRTstar(CompiledPlanner):
 
     def _read_problem(self, pdef) -> None:
         """New start states, the goal states and thresholds from the problem definition."""
-        si = self.getSpaceInformation()
-        while self._starts < pdef.getStartStateCount():
-            state = pdef.getStartState(self._starts)
-            self._starts += 1
-            if si.satisfiesBounds(state) and si.isValid(state):
-                self._core.add_start(self._space.pose(state))
-        goal = pdef.getGoal()
-        if hasattr(goal, "getStateCount"):
-            poses = [self._space.pose(goal.getState(i)) for i in range(goal.getStateCount())]
-        elif hasattr(goal, "getState"):
-            poses = [self._space.pose(goal.getState())]
-        else:
-            raise TypeError(f"goal: {self.getName()} needs a GoalState or GoalStates, got "
-                            f"{type(goal).__name__}")
-        self._core.set_goals(np.array(poses, dtype=float).reshape(-1, 3), goal.getThreshold())
+        self._read_starts(pdef)
+        poses = [self._space.pose(state) for state in self._goal_states(pdef)]
+        self._core.set_goals(np.array(poses, dtype=float).reshape(-1, 3),
+                             pdef.getGoal().getThreshold())
         if pdef.hasOptimizationObjective():
             if self._weights() != (self._core.settings.cost, self._core.settings.backwards):
                 raise ValueError("objective: its weights changed since the tree was grown "

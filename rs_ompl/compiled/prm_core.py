@@ -19,9 +19,8 @@ from collections.abc import Callable
 import numpy as np
 
 from . import prm as P
-from .core import CHUNK_SECONDS, FIRST_CHUNK, GRID_CELL_RADII, MAX_GRID_CELLS, RRTstarCore
+from .core import FIRST_CHUNK, RRTstarCore, next_chunk, tree_grid
 from .footprint import Obstacles, fcl_table
-from .index import grid_of
 from .prm_search import search_scratch, shortest
 
 # Most of a run's time the searches between chunks may take (OMPL searches in a second
@@ -47,13 +46,10 @@ class PRMstarCore:
             raise ValueError(f"dimension must be a positive integer, got {dimension!r}")
         self.obstacles = obstacles
         self.bounds = np.asarray(bounds, dtype=float)
-        xmin, xmax, ymin, ymax = self.bounds
         self.collides = collides
         self.cost_threshold = float(cost_threshold)
         self.params = np.array([turning_radius, step, math.e + math.e / dimension])
-        area = (xmax - xmin) * (ymax - ymin)
-        cell = max(GRID_CELL_RADII * turning_radius, math.sqrt(area / MAX_GRID_CELLS))
-        self._grid = grid_of(self.bounds, cell)
+        self._grid = tree_grid(self.bounds, turning_radius)
         self._seed = seed
         self.fcl_calls = 0
         self.waits = 0
@@ -157,8 +153,7 @@ class PRMstarCore:
                 self.answer_pending()
             elapsed = time.perf_counter() - t0
             if outcome == P.DONE and done > 0:
-                rate = done / max(elapsed, 1e-6)
-                self._chunk = int(min(max(rate * CHUNK_SECONDS, 8), 1 << 20))
+                self._chunk = next_chunk(done, elapsed)
             if self.search_seconds <= SEARCH_SHARE * (time.perf_counter() - t_run):
                 self.search(approximate=False)
             if self.best_cost < self.cost_threshold:

@@ -70,24 +70,11 @@ class ReedsSheppPRMstar(CompiledPlanner):
                             f"{type(objective).__name__}")
         return objective.getCostThreshold().value()
 
-    def _goal_states(self, pdef) -> list:
-        goal = pdef.getGoal()
-        if hasattr(goal, "getStateCount"):
-            return [goal.getState(i) for i in range(goal.getStateCount())]
-        if hasattr(goal, "getState"):
-            return [goal.getState()]
-        raise TypeError(f"goal: {self.getName()} needs a GoalState or GoalStates, got "
-                        f"{type(goal).__name__}")
-
     def _read_problem(self, pdef) -> None:
         """New valid start and goal states as milestones (starts first, as OMPL's PRM)."""
         si = self.getSpaceInformation()
         self._core.cost_threshold = self._check_objective(pdef)
-        while self._starts < pdef.getStartStateCount():
-            state = pdef.getStartState(self._starts)
-            self._starts += 1
-            if si.satisfiesBounds(state) and si.isValid(state):
-                self._core.add_start(self._space.pose(state))
+        self._read_starts(pdef)
         for state in self._goal_states(pdef):
             pose = tuple(float(v) for v in self._space.pose(state))
             if pose not in self._goal_poses and si.satisfiesBounds(state) and si.isValid(state):
