@@ -201,6 +201,10 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     from .planning import plan
     from .planning.quality import quality_lines
 
+    if args.planner is None:
+        from .ompl_plugin.planners import default_planner
+
+        args.planner = default_planner(args.space)
     print(f"planning {scene.name} with {args.planner} on the {args.space} space for "
           f"{args.time} s ...", file=sys.stderr, flush=True)
     result = plan(scene, args.planner, args.time, args.space, args.seed, not args.no_simplify,
@@ -271,8 +275,9 @@ def _add_plan_parser(sub) -> None:
                        "solved, 2 bad input, 130 interrupted.",
                        formatter_class=HelpFormatter)
     q.add_argument("scene", metavar="SCENE", help="scene file, TPCAP .csv, or bundled name")
-    q.add_argument("--planner", default="rrtstar", choices=sorted(PLANNERS),
-                   help="OMPL planner")
+    q.add_argument("--planner", default=None, choices=sorted(PLANNERS),
+                   help="planner (default: rs-rrtstar, the compiled RRT*, on our space; "
+                   "rrtstar on OMPL's)")
     q.add_argument("--time", type=time_limit, default=5.0,
                    help="planning time limit in seconds (at most one day)")
     q.add_argument("--max-iterations", type=int_range(1, 10**9), default=None,

@@ -120,6 +120,9 @@ def _exercise() -> None:
     cost = np.full((2, 2, 2), np.inf)
     cost[:, 0, 1] = 1.0
     cheapest_chain(cost, np.full((2, 2, 2), -1, np.int64), 0, 1)  # the optimizer's A*
+    from .compiled.core import warm_up as warm_rrtstar
+
+    warm_rrtstar()  # the default planner's loop (rs-rrtstar)
 
 
 # A scene with one of each obstacle kind the pre-filter handles (a polygon, a box).

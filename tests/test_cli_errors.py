@@ -85,7 +85,7 @@ def test_version_and_help_with_defaults(capsys):
     assert main(["--version"]) == 0 and "rs-ompl 0.1.0" in capsys.readouterr().out
     assert main(["plan", "--help"]) == 0
     out = capsys.readouterr().out
-    assert "(default: rrtstar)" in out and "(default: 5.0)" in out and "``" not in out
+    assert "(default: rs-rrtstar" in out and "(default: 5.0)" in out and "``" not in out
     assert "(default: None)" not in out and "(default: False)" not in out
     assert main(["--help"]) == 0
     assert "``" not in capsys.readouterr().out

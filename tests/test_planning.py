@@ -171,3 +171,15 @@ def test_result_is_ompls_own_curve_where_ours_ties_into_a_wall(reverse):
     assert edges[tied][0].word != ours[tied][0].word
     assert edges[tied][0].length == pytest.approx(ours[tied][0].length, rel=1e-9)
     assert sum(e.length for e, _ in edges) == pytest.approx(path.length(), rel=1e-9)
+
+
+def test_default_planner_is_the_compiled_rrtstar_on_our_space_and_ompls_elsewhere():
+    """planner=None: rs-rrtstar on our space, OMPL's RRT* on OMPL's (where the compiled
+    planners do not plan), as the command line's --planner default."""
+    from rs_ompl.ompl_plugin.planners import default_planner
+
+    assert default_planner("geometric") == "rs-rrtstar"
+    assert default_planner("ompl") == default_planner("ompl-batched") == "rrtstar"
+    result = plan(ROOT / "scenes" / "parallel-parking.json", time_limit=120.0, space="ompl",
+                  seed=1, max_iterations=300)
+    assert result.planner == "rrtstar" and result.solved

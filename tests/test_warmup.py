@@ -16,8 +16,8 @@ from rs_ompl.warmup import MESSAGE, CompileNotice, warm_up
 ROOT = Path(__file__).resolve().parents[1]
 
 # In a fresh process: warm up, then plan (a tight-end scene, so the stage runs, OMPL's space
-# with the batched check, and a solved plan, so the optimizer runs) and list every numba
-# dispatcher that gained a compiled (or cache-loaded) overload while planning.
+# with the batched check, a solved plan, so the optimizer runs, and the default planner) and
+# list every numba dispatcher that gained a compiled (or cache-loaded) overload while planning.
 _PLAN_AFTER_WARM_UP = """
 import gc
 from numba.core.dispatcher import Dispatcher
@@ -42,6 +42,8 @@ r1 = plan("scenes/parallel-gap-1.2.json", "rrtstar", 120.0, seed=1, max_iteratio
 r2 = plan("scenes/three-point-turn.json", "rrtstar", 120.0, "ompl-batched",
           max_iterations=300)
 r3 = plan("scenes/parallel-parking.json", "rrtstar", 120.0, seed=1, max_iterations=300)
+r4 = plan("scenes/parallel-gap-1.2.json", time_limit=120.0, seed=1, max_iterations=400)
+assert r4.planner == "rs-rrtstar" and "tight_end_time" in r4.stats, r4.stats  # the default
 assert "tight_end_time" in r1.stats, r1.stats  # the stage ran
 assert r3.stats.get("optimizer_checks", 0) > 0, r3.stats  # the optimizer checked edges
 import numpy as np

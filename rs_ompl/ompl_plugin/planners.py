@@ -15,6 +15,12 @@ PLANNERS = {
 COMPILED_PLANNERS = {"rs-rrtstar": "RSRRTstar", "rs-prmstar": "RSPRMstar",
                      "rs-rrtconnect": "RSRRTConnect"}
 PLANNERS.update(COMPILED_PLANNERS)
+# plan()'s and the command line's planner when none is named: the compiled RRT* on our space
+# (its whole loop compiled: 12-92x the iterations per second of OMPL's RRT* there, and at
+# 10 s no run fewer solved; docs/reports/2026-12-17-parking-grade-10s.md, "Eighth session"),
+# OMPL's RRT* on OMPL's space, where the compiled planners do not plan.
+DEFAULT_PLANNER = "rs-rrtstar"
+DEFAULT_OMPL_SPACE_PLANNER = "rrtstar"
 # Planners that minimise the path length only: plan(cost=...) must be None (or Cost()).
 LENGTH_ONLY_PLANNERS = ("rs-prmstar",)
 # plan(space=...): ours; OMPL's ReedsSheppStateSpace and its own curve with our batched motion
@@ -40,3 +46,10 @@ def offered(planner: str, space: str) -> bool:
     """Whether ``planner`` plans on ``space`` (the compiled planners on ``"geometric"`` only)."""
     return planner in PLANNERS and space in SPACES and (
         planner not in COMPILED_PLANNERS or space == "geometric")
+
+
+def default_planner(space: str) -> str:
+    """The planner plan() uses on ``space`` when none is named: :data:`DEFAULT_PLANNER` on our
+    space, :data:`DEFAULT_OMPL_SPACE_PLANNER` on the others."""
+    return DEFAULT_PLANNER if space == "geometric" else DEFAULT_OMPL_SPACE_PLANNER
+

@@ -9,7 +9,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..ompl_plugin.compat import seed_rng
-from ..ompl_plugin.planners import RESOLUTION
+from ..ompl_plugin.planners import RESOLUTION, default_planner
 from ..rs.cost import Cost
 from ..warmup import warm_up
 from ..world.scene import Scene
@@ -38,7 +38,7 @@ from .run import SIMPLIFY_SHARE, Run, solve
 from .tight_end import fine_check
 
 
-def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = "geometric",
+def plan(scene, planner: str | None = None, time_limit: float = 2.0, space: str = "geometric",
          seed: int | None = None, simplify: bool = True,
          resolution: float = RESOLUTION, params: dict | None = None,
          progress_interval: float | None = None, grow_from: str = "auto",
@@ -47,8 +47,10 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     """Plan a path for ``scene`` (a :class:`Scene`, a scene/TPCAP file path or the name of a
     bundled scene).
 
-    ``planner``: a key of :data:`PLANNERS`; ``time_limit``: seconds of planning (simplification
-    adds at most ``SIMPLIFY_SHARE`` of it); ``space``: one of
+    ``planner``: a key of :data:`PLANNERS` (default ``None``: ``"rs-rrtstar"``, the compiled
+    RRT*, on our space, ``"rrtstar"`` on OMPL's; :func:`default_planner`); ``time_limit``:
+    seconds of planning (simplification adds at most ``SIMPLIFY_SHARE`` of it); ``space``: one
+    of
     :data:`SPACES` (``"geometric"``, ``"ompl-batched"``, ``"ompl"``; with OMPL's space the
     result is OMPL's own curve, checked on its own); ``seed``:
     seeds OMPL's random numbers (with ``max_iterations`` the same seed repeats the same run,
@@ -78,6 +80,8 @@ def plan(scene, planner: str = "rrtstar", time_limit: float = 2.0, space: str = 
     the gear changes between edges. The kernels are compiled or loaded
     (:func:`rs_ompl.warmup.warm_up`) before the clock starts.
     """
+    if planner is None:
+        planner = default_planner(space)
     check_cost(cost, optimize, planner)
     scene = validated_scene(scene, planner, time_limit, space, resolution, grow_from, seed)
     check_max_iterations(max_iterations)
