@@ -47,20 +47,17 @@ def plan(scene, planner: str | None = None, time_limit: float = 2.0, space: str 
     """Plan a path for ``scene`` (a :class:`Scene`, a scene/TPCAP file path or the name of a
     bundled scene).
 
-    ``planner``: a key of :data:`PLANNERS` (default ``None``: ``"rs-rrtstar"``, the compiled
-    RRT*, on our space, ``"rrtstar"`` on OMPL's; :func:`default_planner`); ``time_limit``:
-    seconds of planning (simplification adds at most ``SIMPLIFY_SHARE`` of it); ``space``: one
-    of
-    :data:`SPACES` (``"geometric"``, ``"ompl-batched"``, ``"ompl"``; with OMPL's space the
-    result is OMPL's own curve, checked on its own); ``seed``:
-    seeds OMPL's random numbers (with ``max_iterations`` the same seed repeats the same run,
-    also within one process: the planner and its samplers are made after the seed);
-    ``resolution``: the largest
-    body motion (metres) between checked footprints; ``params``: OMPL planner parameters
-    (e.g. ``{"range": 4.0, "goal_bias": 0.1}``) over the defaults of :func:`planner_params`;
-    ``progress_interval``: when given (seconds), ``stats["progress"]`` samples
-    ``[time, best cost, iterations]`` during planning (the anytime curve) and
-    ``stats["first_solution_time"]`` records when the first exact solution appeared;
+    ``planner``: a key of :data:`PLANNERS` (``None``: :func:`default_planner`, the compiled RRT*
+    on our space); ``time_limit``: seconds of planning (simplification adds at most
+    ``SIMPLIFY_SHARE`` of it); ``space``: one of :data:`SPACES` (``"geometric"``,
+    ``"ompl-batched"``, ``"ompl"``; with OMPL's space the result is OMPL's own curve, checked on
+    its own); ``seed``: seeds OMPL's random numbers (with ``max_iterations`` the same seed
+    repeats the same run, also within one process: the planner and its samplers are made after
+    the seed); ``resolution``: the largest body motion (metres) between checked footprints;
+    ``params``: OMPL planner parameters (e.g. ``{"range": 4.0, "goal_bias": 0.1}``) over the
+    defaults of :func:`planner_params`; ``progress_interval``: when given (seconds),
+    ``stats["progress"]`` samples ``[time, best cost, iterations]`` during planning (the anytime
+    curve) and ``stats["first_solution_time"]`` records when the first exact solution appeared;
     ``grow_from``: ``"start"``, ``"goal"`` or ``"auto"``, the end the planner starts from (see
     :func:`tree_root`); ``tight_end``: when a short first solve (``PROBE_SHARE`` of the time
     limit) finds no exact solution, run the tight-end stage (:mod:`rs_ompl.planning.tight_end`):
@@ -70,18 +67,16 @@ def plan(scene, planner: str | None = None, time_limit: float = 2.0, space: str 
     planners that count them (RRT* and kin, ``"iterations INTEGER"``): with a generous
     ``time_limit`` the run no longer depends on the machine's speed; ``cost``: a
     :class:`rs_ompl.Cost`, what the planner minimises (forward metres + ``reverse`` x backward
-    metres + ``cusp`` x gear changes; default :data:`PARKING_COST`; ``None`` or ``Cost()``:
-    the length): with our space its edges are the weighted steering function's curves, with
-    OMPL's space its shortest words priced by the cost (docs/planning.md, "Objective");
-    ``optimize``: with our space, run the gear-aware optimizer
-    (:mod:`rs_ompl.planning.optimize`) on the solution for at most ``OPTIMIZE_SHARE`` of the
-    time limit, taken from the planner's once it has a solution (it stops that much before
-    the limit; without one it plans to the limit), which also pays
-    the gear changes between edges. The kernels are compiled or loaded
+    metres + ``cusp`` x gear changes; default :data:`PARKING_COST`; ``None`` or ``Cost()``: the
+    length): with our space its edges are the weighted steering function's curves, with OMPL's
+    space its shortest words priced by the cost (docs/planning.md, "Objective"); ``optimize``:
+    with our space, run the gear-aware optimizer (:mod:`rs_ompl.planning.optimize`) on the
+    solution for at most ``OPTIMIZE_SHARE`` of the time limit, taken from the planner's once it
+    has a solution (it stops that much before the limit; without one it plans to the limit),
+    which also pays the gear changes between edges. The kernels are compiled or loaded
     (:func:`rs_ompl.warmup.warm_up`) before the clock starts.
     """
-    if planner is None:
-        planner = default_planner(space)
+    planner = default_planner(space) if planner is None else planner
     check_cost(cost, optimize, planner)
     scene = validated_scene(scene, planner, time_limit, space, resolution, grow_from, seed)
     check_max_iterations(max_iterations)
