@@ -320,7 +320,8 @@ def test_cli_prints_the_stage_and_exit_codes(tmp_path, capsys):
                  "--show-tree"]) == 0
     out = capsys.readouterr().out
     assert "tight-end poses" in out and png.stat().st_size > 5000
-    assert main(["plan", str(GAP), "--time", "1", "--seed", "1", "--no-tight-end"]) == 1
+    assert main(["plan", str(GAP), "--time", "120", "--max-iterations", "2000", "--seed", "1",
+                 "--no-tight-end"]) == 1  # (an iteration budget: not the machine's speed)
     assert "stage:    off" in capsys.readouterr().out
     assert main(["plan", str(GAP), "--time", "-1"]) == 2
 
