@@ -217,36 +217,119 @@ def test_plan_with_a_time_limit_returns_and_reports():
     assert result.stats["progress"]
 
 
-def test_a_weighted_cost_is_refused():
-    """plan() with its default (weighted) cost: a ValueError naming cost; Cost() (the length)
-    is taken; the planner itself refuses a weighted objective with a TypeError."""
+def _driven_cost(a, b, r, cost):
+    """What driving the shortest path ``a -> b`` costs, priced segment by segment from
+    :func:`rs_ompl.shortest_path` (not the kernels' pricing)."""
+    from rs_ompl import shortest_path
+
+    segments = [s for s in shortest_path(tuple(a), tuple(b), r).segments if s.length > 0]
+    total = sum(s.length * (1.0 if s.gear > 0 else cost.reverse) for s in segments)
+    changes = sum(p.gear != q.gear for p, q in zip(segments, segments[1:], strict=False))
+    return total + cost.cusp * changes
+
+
+def _directed_dijkstra(n, ends, ahead, behind, sources):
+    """Costs to come over the roadmap's edges ``a -> b`` at ``ahead``, ``b -> a`` at
+    ``behind``."""
+    import heapq
+
+    adj = [[] for _ in range(n)]
+    for (a, b), f, g in zip(ends.tolist(), ahead, behind, strict=True):
+        adj[a].append((b, f))
+        adj[b].append((a, g))
+    dist = [math.inf] * n
+    heap = [(0.0, s) for s in sources]
+    for s in sources:
+        dist[s] = 0.0
+    while heap:
+        d, u = heapq.heappop(heap)
+        if d > dist[u]:
+            continue
+        for v, w in adj[u]:
+            if d + w < dist[v]:
+                dist[v] = d + w
+                heapq.heappush(heap, (d + w, v))
+    return np.array(dist)
+
+
+@pytest.mark.parametrize(("reverse", "cusp", "backwards"),
+                         [(1.0, 3.0, False), (2.5, 1.0, False), (2.5, 1.0, True)])
+def test_a_weighted_roadmap_prices_each_direction_and_its_path_is_the_cheapest(
+        reverse, cusp, backwards):
+    """With a cost the roadmap grows as with the length (the same milestones and edges from
+    the same seed: growth does not depend on the cost); each half-edge costs the shortest
+    word driven that way, priced segment by segment (``backwards``: the car drives the paths
+    from the goal milestones to the starts, so a -> b is driven b -> a), and the path found
+    is the cheapest over the roadmap (Dijkstra on those prices)."""
+    from rs_ompl import Cost
+    from rs_ompl.compiled.footprint import obstacles
+    from rs_ompl.compiled.prm_core import PRMstarCore
+
+    scene, plain = _core()
+    from rs_ompl.world.collision import World
+
+    world = World(scene, padding=0.05)
+    cost = Cost(reverse, cusp)
+    core = PRMstarCore(obstacles(*world.prefilter_arrays), scene.bounds,
+                       scene.vehicle.turning_radius, 0.0436, 1, world.collides, cost=cost,
+                       backwards=backwards)
+    core.add_start(scene.start)
+    core.add_goal(scene.goal)
+    for c in (plain, core):
+        c.run(lambda: False, max_iterations=600)
+    poses, ends, weights = core.edges()
+    for mine, theirs in zip((poses, ends, weights), plain.edges(), strict=True):
+        assert np.array_equal(mine, theirs)
+    e = len(ends)
+    half = core.roadmap.half_cost[:2 * e]
+    assert np.array_equal(plain.roadmap.half_cost[:2 * e], np.repeat(weights, 2))
+    r = scene.vehicle.turning_radius
+    drive = (lambda a, b: _driven_cost(b, a, r, cost)) if backwards else \
+        (lambda a, b: _driven_cost(a, b, r, cost))
+    rng = np.random.default_rng(5)
+    for k in rng.integers(0, e, 60):
+        a, b = poses[ends[k, 0]], poses[ends[k, 1]]
+        assert half[2 * k] == pytest.approx(drive(a, b), rel=1e-9, abs=1e-9)
+        assert half[2 * k + 1] == pytest.approx(drive(b, a), rel=1e-9, abs=1e-9)
+    if reverse != 1.0:  # the prices of the two directions differ somewhere
+        assert np.any(np.abs(half[0::2] - half[1::2]) > 1e-6)
+    assert core.solved
+    dist = _directed_dijkstra(core.vertices, ends, half[0::2], half[1::2], core.starts)
+    assert core.best_cost == pytest.approx(dist[core.goals].min(), rel=1e-12)
+    chain = core.path()
+    paid = sum(drive(a, b) for a, b in zip(chain, chain[1:], strict=False))
+    assert paid == pytest.approx(core.best_cost, rel=1e-9)
+
+
+def test_plan_with_the_parking_cost_and_objectives_the_planner_refuses():
+    """plan()'s default (weighted) cost is taken, the path passes the independent check;
+    the planner itself refuses an objective it cannot price (a WeightedLengthObjective of
+    another edge cost) with a TypeError, and an objective whose weights changed since the
+    roadmap grew with a ValueError."""
     from rs_ompl import Cost
     from rs_ompl.ompl_plugin.objective import WeightedLengthObjective
     from rs_ompl.planning import plan
 
-    with pytest.raises(ValueError, match="^cost: planner 'rs-prmstar' minimises path length"):
-        plan("parallel-parking", "rs-prmstar", 1.0)
+    result = plan("parallel-parking", "rs-prmstar", 120.0, max_iterations=800, seed=1,
+                  tight_end=False)
+    assert result.solved, result.reason
+    assert _independent_check("parallel-parking", result) is None
     with pytest.raises(ValueError, match="space 'geometric' only"):
         plan("parallel-parking", "rs-prmstar", 1.0, space="ompl", cost=None)
-    from argparse import Namespace
-
-    from rs_ompl.bench.cli import check_planner_costs
-
-    sweep = Namespace(planners=["rrtstar", "rs-prmstar"], reverse_penalty=None,
-                      cusp_penalty=None)
-    with pytest.raises(ValueError, match="^cost: planner 'rs-prmstar'"):
-        check_planner_costs(sweep)  # rs-ompl bench planners: before any worker starts
-    check_planner_costs(Namespace(**{**vars(sweep), "reverse_penalty": 1.0,
-                                     "cusp_penalty": 0.0}))
-    assert plan("parallel-parking", "rs-prmstar", 60.0, cost=Cost(), max_iterations=50,
-                seed=1, tight_end=False).stats["iterations"] == 50
     ss, planner, ob = _simple_setup()
-    ss.setOptimizationObjective(WeightedLengthObjective(ss.getSpaceInformation(),
-                                                        lambda a, b: 1.0))
+    si = ss.getSpaceInformation()
+    ss.setOptimizationObjective(WeightedLengthObjective(si, lambda a, b: 1.0))
     ss.setup()
-    with pytest.raises(TypeError, match="^objective: RSPRMstar optimises path length only, "
-                                        "got WeightedLengthObjective$"):
+    with pytest.raises(TypeError, match="^objective: RSPRMstar optimises path length or "
+                                        "shortest words priced by a cost, got "
+                                        "WeightedLengthObjective$"):
         ss.solve(0.2)
+    ss, planner, ob = _simple_setup()
+    ss.solve(0.1)
+    ss.setOptimizationObjective(WeightedLengthObjective(ss.getSpaceInformation(),
+                                                        lambda a, b: 1.0, (Cost(1, 3), False)))
+    with pytest.raises(ValueError, match="^objective: its weights changed"):
+        ss.solve(0.1)
 
 
 def _simple_setup(name="parallel-parking", step=0.0436):

@@ -1,5 +1,5 @@
 """Ctrl-C: `rs-ompl plan` exits 130 without a traceback (also with PRM*, whose callbacks
-otherwise surface as AttributeError ... freeState)."""
+otherwise surface as AttributeError ... freeState, and with the compiled planners)."""
 
 import signal
 import subprocess
@@ -29,7 +29,9 @@ def wait_for(stream, text: str) -> str:
     return seen
 
 
-@pytest.mark.parametrize("planner", ["prmstar", "rrtstar"])
+# rs-rrtstar (the default) and rs-prmstar: the signal arrives inside the compiled loop, whose
+# chunks end to read the condition
+@pytest.mark.parametrize("planner", ["prmstar", "rrtstar", "rs-rrtstar", "rs-prmstar"])
 def test_ctrl_c_during_plan(planner):
     proc = start(["plan", "parallel-parking", "--planner", planner, "--time", "600"])
     head = wait_for(proc.stderr, "planning parallel-parking")

@@ -129,17 +129,6 @@ def check_scenes(scenes) -> None:
         load_any(scene)
 
 
-def check_planner_costs(args: argparse.Namespace) -> None:
-    """A planner that minimises the length only, with a weighted cost: a ValueError before
-    any worker starts (not a sweep of errored runs)."""
-    from ..argtypes import plan_cost
-    from ..planning.problem import check_cost
-
-    cost = plan_cost(args.reverse_penalty, args.cusp_penalty)
-    for planner in args.planners:
-        check_cost(cost, True, planner)
-
-
 def cmd_planners(args: argparse.Namespace) -> int:
     from ..world.bundled import bundled_scenes, resolve_scene, tpcap_cases
     from .sweep import make_specs, run_sweep
@@ -162,7 +151,6 @@ def cmd_planners(args: argparse.Namespace) -> int:
         except RuntimeError as exc:
             raise RuntimeError(f"{exc}, or run with --no-report") from None
     check_scenes(scenes)
-    check_planner_costs(args)
     out = check_out_folder(args.out)
     specs = make_specs([str(Path(s).resolve()) for s in scenes], args.planners, args.spaces,
                        args.seeds, args.time, reverse_penalty=args.reverse_penalty,

@@ -7,7 +7,9 @@ from __future__ import annotations
 import math
 
 from ..ompl_plugin.compat import ob, og, set_pose
+from ..ompl_plugin.objective import WeightedLengthObjective
 from ..ompl_plugin.state_space import GeometricReedsSheppStateSpace
+from ..rs.cost import Cost
 from ..world.collision import World
 
 
@@ -84,6 +86,21 @@ class CompiledPlanner(ob.Planner):
             self._starts += 1
             if si.satisfiesBounds(state) and si.isValid(state):
                 self._core.add_start(self._space.pose(state))
+
+    def _weights(self) -> tuple[Cost, bool]:
+        """``(cost, backwards)`` of the problem's objective: the length, or the shortest words
+        priced by a :class:`WeightedLengthObjective`; other objectives are refused."""
+        pdef = self.getProblemDefinition()
+        if pdef is None or not pdef.hasOptimizationObjective():
+            return Cost(), False
+        objective = pdef.getOptimizationObjective()
+        if isinstance(objective, WeightedLengthObjective) and objective.shortest_word:
+            cost, backwards = objective.shortest_word
+            return (cost or Cost()), bool(backwards)
+        if type(objective) is ob.PathLengthOptimizationObjective:
+            return Cost(), False
+        raise TypeError(f"objective: {self.getName()} optimises path length or shortest words "
+                        f"priced by a cost, got {type(objective).__name__}")
 
     def _goal_states(self, pdef) -> list:
         """The states of ``pdef``'s goal (a ``GoalState`` or ``GoalStates``; TypeError for

@@ -16,8 +16,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..ompl_plugin.compat import ob, ou
-from ..ompl_plugin.objective import WeightedLengthObjective
-from ..rs.cost import Cost
 from ..world.collision import World
 from . import kernel as K
 from .base import CompiledPlanner
@@ -104,21 +102,6 @@ class ReedsSheppRRTstar(CompiledPlanner):
                                  "(call clear() first)")
             objective = pdef.getOptimizationObjective()
             self._core.params[K.COST_TOL] = objective.getCostThreshold().value()
-
-    def _weights(self) -> tuple[Cost, bool]:
-        """``(cost, backwards)`` of the problem's objective: the length, or the shortest words
-        priced by a :class:`WeightedLengthObjective`; other objectives are refused."""
-        pdef = self.getProblemDefinition()
-        if pdef is None or not pdef.hasOptimizationObjective():
-            return Cost(), False
-        objective = pdef.getOptimizationObjective()
-        if isinstance(objective, WeightedLengthObjective) and objective.shortest_word:
-            cost, backwards = objective.shortest_word
-            return (cost or Cost()), bool(backwards)
-        if type(objective) is ob.PathLengthOptimizationObjective:
-            return Cost(), False
-        raise TypeError(f"objective: {self.getName()} optimises path length or shortest words "
-                        f"priced by a cost, got {type(objective).__name__}")
 
     def solve(self, ptc):
         pdef = self.getProblemDefinition()

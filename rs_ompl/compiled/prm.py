@@ -1,13 +1,16 @@
 """The compiled PRM* roadmap growth, OMPL's ``PRM::growRoadmap`` and ``PRM::addMilestone``
-(ompl 1.7.0, ``PRMstar``: ``starStrategy_ = true``) with the path-length objective.
+(ompl 1.7.0, ``PRMstar``: ``starStrategy_ = true``) with the path-length or a weighted objective.
 
-One iteration: draw uniform poses in the bounds until one is valid (at most
-:data:`MAX_DRAWS`, as OMPL's ``UniformValidStateSampler``), then add it as a milestone: its
-``k = ceil(k_PRM log(n))`` nearest vertices (``n``: vertices counting the new one, OMPL's
-``KStarStrategy``; ``k_PRM = e + e / d``), each motion neighbour -> milestone checked, every
-valid one an undirected edge weighted by its Reeds-Shepp length; the connected components are
-kept in a union-find. Every check an iteration needs runs before the roadmap changes, so an
-iteration can stop for FCL's answer (``WAIT``) and run again from the same random state.
+One iteration: draw uniform poses in the bounds until one is valid (at most :data:`MAX_DRAWS`,
+as OMPL's ``UniformValidStateSampler``), then add it as a milestone: its ``k = ceil(k_PRM
+log(n))`` nearest vertices (``n``: vertices counting the new one, OMPL's ``KStarStrategy``;
+``k_PRM = e + e / d``), each motion neighbour -> milestone checked, every valid one an
+undirected edge weighted by its Reeds-Shepp length and, in each direction, by what driving it
+costs (the shortest word priced by the weighted cost, as OMPL's PRM* weighs an edge by its
+objective's ``motionCost``; the length itself for the path-length objective); the connected
+components are kept in a union-find. Every check an iteration needs runs before the roadmap
+changes, so an iteration can stop for FCL's answer (``WAIT``) and run again from the same
+random state.
 """
 
 from __future__ import annotations
@@ -22,13 +25,16 @@ from .footprint import PENDING, VALID, Workspace, motion_check, row_check, works
 from .index import insert, lists_of, nearest_k, next_uniform
 from .jitkey import kjit
 from .kernel import DONE, WAIT
+from .pricing import edge_costs
 
 # ints: vertices, edges, iterations, motion checks, poses tested, exact distance solves,
 # retrying (an iteration waits for FCL), uniform draws, connection attempts (neighbours of
 # the milestones added; checks count the retries of an iteration too)
 N, E, ITER, CHECKS, POSES, SOLVES, RETRY, DRAWS, ATTEMPTS = range(9)
-# params: turning radius, path step, k_PRM (OMPL's kPRMConstant_)
-RADIUS, STEP, K_PRM = range(3)
+# params: turning radius, path step, k_PRM (OMPL's kPRMConstant_), the cost's reverse and cusp
+# weights, and 1.0 when the car drives the roadmap's paths from the goal milestones to the
+# starts (the planner's start is the scene's goal: see rs_ompl.compiled.pricing)
+RADIUS, STEP, K_PRM, REVERSE, CUSP, BACKWARDS = range(6)
 # Draws per iteration before it gives up (OMPL's magic::MAX_VALID_SAMPLE_ATTEMPTS).
 MAX_DRAWS = 100
 
@@ -44,6 +50,7 @@ class Roadmap(NamedTuple):
     half_to: np.ndarray  # (2 ecap,) the vertex a half-edge reaches
     half_next: np.ndarray  # next half-edge leaving the same vertex
     weight: np.ndarray  # (ecap,) Reeds-Shepp length of the edge (metres)
+    half_cost: np.ndarray  # (2 ecap,) the cost of a path crossing the edge by the half-edge
     cell_next: np.ndarray  # the grid's lists (see index.py)
     cell_head: np.ndarray
     grid: np.ndarray
@@ -60,7 +67,7 @@ class Roadmap(NamedTuple):
 
 
 _KEPT = ("cell_head", "grid", "ints", "rng", "new", "work")
-_EDGE_ROWS = ("half_to", "half_next", "weight")
+_EDGE_ROWS = ("half_to", "half_next", "half_cost", "weight")
 
 
 def new_roadmap(capacity: int, edges: int, grid: np.ndarray, seed: int) -> Roadmap:
@@ -73,7 +80,8 @@ def new_roadmap(capacity: int, edges: int, grid: np.ndarray, seed: int) -> Roadm
     return Roadmap(poses=np.zeros((capacity, 3)), comp=links(capacity),
                    is_goal=np.zeros(capacity, np.bool_), adj_head=links(capacity),
                    half_to=links(2 * edges), half_next=links(2 * edges),
-                   weight=np.zeros(edges), cell_next=links(capacity),
+                   weight=np.zeros(edges), half_cost=np.zeros(2 * edges),
+                   cell_next=links(capacity),
                    cell_head=np.full(lists_of(grid), -1, np.int64), grid=grid.copy(),
                    ints=np.zeros(9, np.int64), rng=np.array([seed % 2**64], dtype=np.uint64),
                    nbh=np.zeros(capacity, np.int64), nbh_d=np.zeros(capacity),
@@ -114,9 +122,13 @@ def find(comp, v):
 
 
 @kjit
-def _add_edge(g, a, b, w):
+def _add_edge(g, p, a, b, w):
+    """Edge ``a - b`` of length ``w``: half-edge ``2 e`` crosses it ``a -> b``, ``2 e + 1``
+    ``b -> a``, each priced as the car drives it (:func:`rs_ompl.compiled.pricing.edge_costs`)."""
     e = g.ints[E]
     g.weight[e] = w
+    g.half_cost[2 * e], g.half_cost[2 * e + 1], _, _ = edge_costs(
+        g.poses[a], g.poses[b], w, p[RADIUS], p[REVERSE], p[CUSP], p[BACKWARDS])
     for h, frm, to in ((2 * e, a, b), (2 * e + 1, b, a)):
         g.half_to[h] = to
         g.half_next[h] = g.adj_head[frm]
@@ -151,7 +163,7 @@ def connect(g, p, obs, table, x, y, yaw):
     g.ints[ATTEMPTS] += m
     for i in range(m):
         if g.valid[i]:
-            _add_edge(g, g.nbh[i], n, g.nbh_d[i])
+            _add_edge(g, p, g.nbh[i], n, g.nbh_d[i])
     return DONE
 
 

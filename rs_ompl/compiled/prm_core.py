@@ -6,7 +6,8 @@ Ctrl-C, an iteration budget) is honoured between chunks; an iteration that meets
 FCL can settle returns to Python, which asks ``collides`` for the poses in one batch (as
 :class:`rs_ompl.compiled.core.RRTstarCore` does: the same method) and runs it again. Between
 chunks, once a start and a goal milestone share a component, the shortest path over the
-roadmap is searched (:mod:`rs_ompl.compiled.prm_search`) while searching has taken at most
+roadmap is searched (:mod:`rs_ompl.compiled.prm_search`; the cheapest one under a weighted
+cost) while searching has taken at most
 :data:`SEARCH_SHARE` of the run; the run ends with a search of the final roadmap.
 """
 
@@ -18,6 +19,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ..rs.cost import Cost
 from . import prm as P
 from .core import FIRST_CHUNK, RRTstarCore, next_chunk, tree_grid
 from .footprint import Obstacles, fcl_table
@@ -34,11 +36,15 @@ class PRMstarCore:
     checked every ``step`` metres; ``collides(pose) -> bool`` is FCL's answer for the poses
     the compiled test leaves open (without it such poses are invalid); ``dimension``: the
     state dimension in OMPL's ``k_PRM = e + e / dimension``; ``cost_threshold`` (metres):
-    stop once a path is shorter (OMPL's path-length default 0: never)."""
+    stop once a path costs less (OMPL's path-length default 0: never); ``cost``
+    (:class:`rs_ompl.Cost`): what a path costs, each edge's shortest word priced as the car
+    drives it (``None``: the length), ``backwards`` when the car drives the paths from the
+    goal milestones to the starts (see :mod:`rs_ompl.compiled.pricing`)."""
 
     def __init__(self, obstacles: Obstacles, bounds, turning_radius: float, step: float,
                  seed: int = 1, collides: Callable[[np.ndarray], bool] | None = None,
-                 dimension: int = 3, cost_threshold: float = 0.0):
+                 dimension: int = 3, cost_threshold: float = 0.0, cost: Cost | None = None,
+                 backwards: bool = False):
         for name, value in (("turning_radius", turning_radius), ("step", step)):
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a positive number of metres, got {value!r}")
@@ -48,7 +54,12 @@ class PRMstarCore:
         self.bounds = np.asarray(bounds, dtype=float)
         self.collides = collides
         self.cost_threshold = float(cost_threshold)
-        self.params = np.array([turning_radius, step, math.e + math.e / dimension])
+        cost = Cost() if cost is None else cost
+        if not isinstance(cost, Cost):
+            raise TypeError(f"cost must be a rs_ompl.Cost, got {cost!r}")
+        self.cost, self.backwards = cost, bool(backwards)
+        self.params = np.array([turning_radius, step, math.e + math.e / dimension,
+                                cost.reverse, cost.cusp, float(self.backwards)])
         self._grid = tree_grid(self.bounds, turning_radius)
         self._seed = seed
         self.fcl_calls = 0

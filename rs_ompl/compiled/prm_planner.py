@@ -9,8 +9,10 @@ each ``solve`` and adds them as milestones, grows the roadmap of
 between compiled chunks of ~10 ms; the roadmap is kept across solves, as OMPL's PRM keeps
 its graph) and hands the shortest path over the roadmap to the problem definition, exact or
 approximate as OMPL's PRM does. Progress properties: ``iterations INTEGER`` (roadmap growth
-iterations) and ``best cost REAL``. Path length only: any other objective, the weighted
-:class:`rs_ompl.ompl_plugin.objective.WeightedLengthObjective` included, is refused.
+iterations) and ``best cost REAL``. Objectives: the path length, or the shortest words priced
+by a cost (:class:`rs_ompl.ompl_plugin.objective.WeightedLengthObjective` as
+:func:`rs_ompl.planning.plan` builds it: each edge weighed by its ``motionCost``, as OMPL's
+PRM* weighs it); others are refused.
 """
 
 from __future__ import annotations
@@ -55,20 +57,20 @@ class ReedsSheppPRMstar(CompiledPlanner):
         b = self._space.getBounds()
         bounds = (b.low[0], b.high[0], b.low[1], b.high[1])
         seed = self.seed if self.seed is not None else ou.RNG().uniformInt(1, 2**31 - 2)
+        cost, backwards = self._weights()
         return PRMstarCore(obstacles(*self._world.prefilter_arrays), bounds,
                            self._space.turning_radius, self._step, seed, self._world.collides,
-                           si.getStateDimension())
+                           si.getStateDimension(), cost=cost, backwards=backwards)
 
     def _check_objective(self, pdef) -> float:
-        """The cost threshold of the path-length objective (0 without one); TypeError for
-        any other objective (a subclass such as a weighted length included)."""
+        """The objective's cost threshold (0 without an objective); ValueError when its
+        weights differ from the roadmap's (TypeError for an objective it does not offer)."""
+        if (self._core.cost, self._core.backwards) != self._weights():
+            raise ValueError("objective: its weights changed since the roadmap was grown "
+                             "(call clear() first)")
         if not pdef.hasOptimizationObjective():
             return 0.0
-        objective = pdef.getOptimizationObjective()
-        if type(objective) is not ob.PathLengthOptimizationObjective:
-            raise TypeError(f"objective: {self.getName()} optimises path length only, got "
-                            f"{type(objective).__name__}")
-        return objective.getCostThreshold().value()
+        return pdef.getOptimizationObjective().getCostThreshold().value()
 
     def _read_problem(self, pdef) -> None:
         """New valid start and goal states as milestones (starts first, as OMPL's PRM)."""

@@ -2,12 +2,13 @@
 start milestone at once to the nearest goal milestone, OMPL's ``PRM::constructSolution``
 (``boost::astar_search`` with ``costHeuristic``) over all start-goal pairs in one search.
 
-The heuristic is the Reeds-Shepp distance to the nearest goal state, admissible and
-consistent (the metric's triangle inequality) for edges weighted by their length, so the
-first goal milestone closed is reached by a shortest path (up to rounding of ~1e-15
-relative). When no goal milestone is reachable the search closes every vertex reachable
-from the starts and reports the one nearest to a goal state (OMPL's
-``constructApproximateSolution``).
+Each half-edge costs what driving it costs (``Roadmap.half_cost``: its length, or its shortest
+word priced by the weighted cost). The heuristic is the Reeds-Shepp distance to the nearest
+goal state, admissible and consistent for both (the metric's triangle inequality; a weighted
+cost is at least the length for ``reverse >= 1`` and ``cusp >= 0``), so the first goal
+milestone closed is reached by a cheapest path (up to rounding of ~1e-15 relative). When no
+goal milestone is reachable the search closes every vertex reachable from the starts and
+reports the one nearest to a goal state (OMPL's ``constructApproximateSolution``).
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ def _to_goal(g, goals, v, radius):
 def shortest(g, sources, goals, radius, dist, prev, h, closed, heap_k, heap_v):
     """A* over roadmap ``g`` from the vertices ``sources`` to the first goal milestone
     (``g.is_goal``), heuristic: the distance to the nearest of the poses ``goals (G, 3)``.
-    Scratch of the roadmap's size: ``dist`` (cost to come, metres), ``prev`` (-1 at a
+    Scratch of the roadmap's size: ``dist`` (cost to come, metres of the cost), ``prev`` (-1 at a
     source), ``h``, ``closed``; ``heap_k``, ``heap_v``: room for ``2 E + len(sources)``.
     ``(goal, nearest)``: the goal milestone reached (-1: none) and, when none is, the
     reachable vertex nearest to a goal state (a source when none is nearer)."""
@@ -62,7 +63,7 @@ def shortest(g, sources, goals, radius, dist, prev, h, closed, heap_k, heap_v):
         e = g.adj_head[u]
         while e >= 0:
             v = g.half_to[e]
-            c = dist[u] + g.weight[e >> 1]
+            c = dist[u] + g.half_cost[e]
             if not closed[v] and c < dist[v]:
                 if dist[v] == math.inf:
                     h[v] = _to_goal(g, goals, v, radius)

@@ -21,8 +21,6 @@ PLANNERS.update(COMPILED_PLANNERS)
 # OMPL's RRT* on OMPL's space, where the compiled planners do not plan.
 DEFAULT_PLANNER = "rs-rrtstar"
 DEFAULT_OMPL_SPACE_PLANNER = "rrtstar"
-# Planners that minimise the path length only: plan(cost=...) must be None (or Cost()).
-LENGTH_ONLY_PLANNERS = ("rs-prmstar",)
 # plan(space=...): ours; OMPL's ReedsSheppStateSpace and its own curve with our batched motion
 # check; OMPL's space with the motion validator OMPL installs for it (ReedsSheppMotionValidator).
 SPACES = ("geometric", "ompl-batched", "ompl")

@@ -77,7 +77,7 @@ def plan(scene, planner: str | None = None, time_limit: float = 2.0, space: str 
     (:func:`rs_ompl.warmup.warm_up`) before the clock starts.
     """
     planner = default_planner(space) if planner is None else planner
-    check_cost(cost, optimize, planner)
+    check_cost(cost, optimize)
     scene = validated_scene(scene, planner, time_limit, space, resolution, grow_from, seed)
     check_max_iterations(max_iterations)
     warm_up()  # before the clock: a fresh install's compilation is not planning time

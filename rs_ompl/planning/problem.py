@@ -23,7 +23,6 @@ from ..ompl_plugin.objective import WeightedLengthObjective
 from ..ompl_plugin.ompl_curve import OmplCurveMotionValidator
 from ..ompl_plugin.planners import (
     COMPILED_PLANNERS,
-    LENGTH_ONLY_PLANNERS,
     MAX_SEED,
     MAX_TIME_LIMIT,
     PARKING_CUSP,
@@ -311,15 +310,10 @@ def objective(problem: Problem):
     return WeightedLengthObjective(problem.si, edge_cost, (problem.cost, backwards))
 
 
-def check_cost(cost, optimize, planner: str | None = None) -> None:
-    """``cost`` must be a :class:`rs_ompl.Cost` (or None: the length), ``optimize`` a bool;
-    a planner of :data:`LENGTH_ONLY_PLANNERS` takes only the length (``None`` or
-    ``Cost()``)."""
+def check_cost(cost, optimize) -> None:
+    """``cost`` must be a :class:`rs_ompl.Cost` (or None: the length), ``optimize`` a bool."""
     if cost is not None and not isinstance(cost, Cost):
         raise TypeError(f"cost must be a rs_ompl.Cost or None, got {cost!r}")
-    if planner in LENGTH_ONLY_PLANNERS and cost is not None and not cost.is_length:
-        raise ValueError(f"cost: planner {planner!r} minimises path length only, got {cost}; "
-                         "pass cost=None (command line: --reverse-penalty 1 --cusp-penalty 0)")
     if not isinstance(optimize, bool):
         raise TypeError(f"optimize must be True or False, got {optimize!r}")
 
