@@ -5,15 +5,14 @@
     nice -n 10 python benchmarks/compiled_planners.py [--seeds 1 2 3 4 5] [--time 2]
         [--scenes NAME ...] [--tpcap DIR] [--iterations N] [--rs-source FILE]
         [--configs rs-rrtstar rrtstar cpp rs-prmstar prmstar rs-rrtconnect rrtconnect]
-        [--out benchmarks/results/compiled_planners.json]
+        [--parking-cost] [--out benchmarks/results/compiled_planners.json]
 
 Per scene (the bundled ones, and TPCAP cases 1-12 from ``--tpcap``) and seed, one process per
 run, configurations interleaved so that they share the machine's load:
 
 * ``rs-rrtstar``: :func:`rs_ompl.planning.plan` with the compiled planner;
 * ``rrtstar``: the same call with OMPL's RRT* on our space (``space="geometric"``);
-* ``rs-prmstar`` and ``prmstar``: the compiled PRM* and OMPL's PRM* on our space, both with
-  ``cost=None`` (the path length: ``rs-prmstar`` minimises nothing else); their iterations
+* ``rs-prmstar`` and ``prmstar``: the compiled PRM* and OMPL's PRM* on our space; their iterations
   are roadmap iterations (OMPL's count its expansion steps too), their vertices the
   roadmap's milestones;
 * ``rs-rrtconnect`` and ``rrtconnect``: the compiled RRT-Connect and OMPL's RRTConnect on our
@@ -30,8 +29,10 @@ run, configurations interleaved so that they share the machine's load:
 
 All plan on the same problem: the planner's ends chosen as plan(grow_from="auto") does, the
 world padded by half the default resolution, motions checked at the default path step, range
-1.5 turning radii, goal bias 0.2, r-disc rewiring, the path-length objective; no tight-end
-stage, no simplification, no optimizer.
+1.5 turning radii, goal bias 0.2, r-disc rewiring, the path-length objective (with
+``--parking-cost``: plan()'s parking cost for all but the anchor, the shortest words priced
+by it, recorded with the path's cost and cusps); no tight-end stage, no simplification, no
+optimizer.
 Each run first warms the compiled code (numba's cache) outside the timed part. Recorded:
 iterations, vertices, time to the first solution, length at the end, success, and for
 ``--iterations N`` (equal iterations: ``max_iterations`` with a generous time limit) the same.
@@ -99,25 +100,28 @@ def _warm(scene) -> None:
 
 
 def _run_plan(scene_file: str, planner: str, seed: int, time_limit: float,
-              iterations: int | None) -> dict:
+              iterations: int | None, parking_cost: bool = False) -> dict:
     from rs_ompl.planning import plan
+    from rs_ompl.planning.problem import PARKING_COST
     from rs_ompl.world.scene import load_any
 
     scene = load_any(scene_file)
     _warm(scene)
     limit = EQUAL_ITERATIONS_TIME if iterations else time_limit
     t0 = time.perf_counter()
-    # the path length for both (plan()'s default parking cost would make OMPL's planners call a
-    # Python objective per edge, and rs-prmstar plans the length only) and no optimizer: the
-    # planners alone
+    # the path length by default (the parking cost makes OMPL's planners call a Python
+    # objective per edge) and no optimizer: the planners alone
     result = plan(scene, planner, limit, "geometric", seed=seed, simplify=False,
-                  tight_end=False, max_iterations=iterations, cost=None, optimize=False)
+                  tight_end=False, max_iterations=iterations, optimize=False,
+                  cost=PARKING_COST if parking_cost else None)
     wall = time.perf_counter() - t0
     stats = result.stats
     return {"iterations": stats.get("iterations"), "vertices": stats.get("vertices"),
             "solved": result.solved, "length": result.length if result.solved else None,
             "first_solution_time": stats.get("first_solution_time"),
-            "elapsed": result.planning_time, "wall": wall}
+            "elapsed": result.planning_time, "wall": wall,
+            "cost": result.quality.get("weighted_cost") if result.solved else None,
+            "cusps": result.cusps if result.solved else None}
 
 
 def _problem_file(scene_file: str, seed: int, time_limit: float, iterations: int | None,
@@ -188,7 +192,7 @@ def _one(spec: dict) -> dict:
                        spec["iterations"])
     else:
         row = _run_plan(spec["scene_file"], spec["config"], spec["seed"], spec["time"],
-                        spec["iterations"])
+                        spec["iterations"], spec.get("parking_cost", False))
     elapsed = row.get("elapsed") or math.nan
     for key in ("iterations", "vertices"):
         if row.get(key) is not None and elapsed > 0:
@@ -247,7 +251,7 @@ def summary(rows: list[dict]) -> list[dict]:
                 "runs": len(mine), "solved": sum(bool(r.get("solved")) for r in mine),
                 **{f"median_{k}": _median([r.get(k) for r in mine])
                    for k in ("iterations_per_s", "vertices_per_s", "first_solution_time",
-                             "length", "iterations", "vertices")}}
+                             "length", "cost", "cusps", "iterations", "vertices")}}
         for mine, others in PAIRS.items():
             for key in ("iterations", "vertices"):
                 base = entry.get(mine, {}).get(f"median_{key}_per_s")
@@ -283,6 +287,8 @@ def main() -> None:
     ap.add_argument("--rs-source", default=None,
                     help="OMPL's ReedsSheppStateSpace.cpp for the anchor (built -DNDEBUG)")
     ap.add_argument("--anchor", default=None, help="a built anchor binary (skips the build)")
+    ap.add_argument("--parking-cost", action="store_true",
+                    help="plan()'s parking cost instead of the length (not the anchor)")
     ap.add_argument("--out", default=str(HERE / "results" / "compiled_planners.json"))
     args = ap.parse_args()
     start_load = [round(v, 2) for v in os.getloadavg()]
@@ -296,7 +302,8 @@ def main() -> None:
     if "cpp" in args.configs and binary is None:
         print(f"C++ anchor {build}", file=sys.stderr)
     specs = [{"scene": Path(f).stem, "scene_file": f, "seed": seed, "config": c,
-              "time": args.time, "iterations": args.iterations, "binary": str(binary)}
+              "time": args.time, "iterations": args.iterations, "binary": str(binary),
+              "parking_cost": args.parking_cost}
              for f in _scene_files(args.scenes, args.tpcap) for seed in args.seeds
              for c in args.configs if c != "cpp" or binary is not None]
     rows = []
@@ -316,6 +323,7 @@ def main() -> None:
     out = {"command": " ".join(["benchmarks/compiled_planners.py", *words]),
            "load_average_at_start": start_load,
            "time_limit": args.time, "iterations": args.iterations,
+           "parking_cost": args.parking_cost,
            "load_average": [round(v, 2) for v in load], "cpp_anchor": build,
            "summary": summary(rows), "runs": rows}
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)

@@ -389,3 +389,40 @@ def test_the_optimizer_reads_the_compiled_trees_vertices_from_their_arrays(monke
         assert np.allclose(fast[:, :2], slow[:, :2], rtol=0, atol=1e-12)
         turn = fast[:, 2] - slow[:, 2]  # the same heading (OMPL's yaw range is [-pi, pi))
         assert np.allclose(np.cos(turn), 1.0, rtol=0, atol=1e-12)
+
+
+def test_ompls_benchmark_runs_the_compiled_planners():
+    """``ompl.tools.Benchmark`` runs the three compiled planners as it runs OMPL's: each run
+    solved exactly, their progress properties (iterations, best cost) named and sampled."""
+    from ompl import tools as ot
+
+    from rs_ompl.compiled.connect_planner import ReedsSheppRRTConnect
+    from rs_ompl.compiled.planner import ReedsSheppRRTstar
+    from rs_ompl.compiled.prm_planner import ReedsSheppPRMstar
+
+    kept = []
+
+    def make(si, world):
+        kept.extend(cls(si, world, 0.0436) for cls in (ReedsSheppPRMstar, ReedsSheppRRTConnect))
+        return ReedsSheppRRTstar(si, world, 0.0436)
+
+    ss, planner, _ = simple_setup(make)
+    bench = ot.Benchmark(ss, "compiled planners")
+    for p in (planner, *kept):
+        bench.addPlanner(p)
+    request = ot.Benchmark.Request(1.0, 4096.0, 1)
+    request.displayProgress = False
+    bench.benchmark(request)
+    planners = bench.getRecordedExperimentData().planners
+    assert [p.name for p in planners] == ["geometric_RSRRTstar", "geometric_RSPRMstar",
+                                          "geometric_RSRRTConnect"]
+    for p in planners:
+        run = {e.key(): e.data() for e in p.runs[0]}
+        assert run["solved BOOLEAN"] == "1" and run["approximate solution BOOLEAN"] == "0", p.name
+        assert float(run["solution length REAL"]) > 0, p.name
+        names = list(p.progressPropertyNames)
+        assert {"iterations INTEGER", "best cost REAL"} <= set(names), p.name
+        if p.name != "geometric_RSRRTConnect":  # it returns at its first solution, before
+            # the benchmark's first sample; the others plan to the limit
+            samples = [{e.key(): e.data() for e in s} for s in p.runsProgressData[0]]
+            assert samples and int(samples[-1]["iterations INTEGER"]) > 0, p.name
