@@ -61,13 +61,14 @@ def problem(path, seed):
     return p
 
 for path in files:
+    name = os.path.splitext(os.path.basename(path))[0]
     for seed in seeds:
         for limit in limits:
             ss = problem(path, seed).ss
             t0 = time.perf_counter()
             ss.solve(limit)
             took = time.perf_counter() - t0
-            print(json.dumps({"kind": "limit", "scene": path, "planner": planner, "seed": seed,
+            print(json.dumps({"kind": "limit", "scene": name, "planner": planner, "seed": seed,
                               "limit": limit, "overrun": took - limit,
                               "stopped_early": took < limit,
                               "solved": bool(ss.haveExactSolutionPath())}), flush=True)
@@ -82,8 +83,9 @@ for path in files:
             timer.start()
             ss.solve(condition(lambda: stop.requested or time.perf_counter() - t0 > CAP))
             back = time.perf_counter()
-        timer.join()
-        print(json.dumps({"kind": "ctrl-c", "scene": path, "planner": planner, "seed": seed,
+            timer.cancel()  # a planner that stopped first (RRT-Connect, solved): no signal
+            timer.join()  # (one that fires now still meets StopOnSigint's handler)
+        print(json.dumps({"kind": "ctrl-c", "scene": name, "planner": planner, "seed": seed,
                           "delay": delay, "latency": back - sent[0] if sent else None,
                           "stopped_early": not sent or back < sent[0]}), flush=True)
 """
@@ -140,8 +142,9 @@ def main() -> None:
     started, rows = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), []
     for planner in args.planners:
         rows += run_planner(planner, args.limits, args.seeds, files)
-        print(json.dumps(summary(rows)[-1] if rows else {}), flush=True)
-    record = {"command": " ".join(sys.argv), "started": started,
+        print(json.dumps([s for s in summary(rows) if s["planner"] == planner]), flush=True)
+    words = [Path(w).name if os.path.isabs(w) else w for w in sys.argv[1:]]  # no local paths
+    record = {"command": " ".join(["benchmarks/compiled_limits.py", *words]), "started": started,
               "finished": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
               "load_average": os.getloadavg(), "summary": summary(rows), "rows": rows}
     Path(args.out).write_text(json.dumps(record, indent=1) + "\n")
