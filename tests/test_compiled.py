@@ -391,10 +391,12 @@ def test_the_optimizer_reads_the_compiled_trees_vertices_from_their_arrays(monke
         assert np.allclose(np.cos(turn), 1.0, rtol=0, atol=1e-12)
 
 
-def test_ompls_benchmark_runs_the_compiled_planners():
+def test_ompls_benchmark_runs_the_compiled_planners(tmp_path, monkeypatch):
     """``ompl.tools.Benchmark`` runs the three compiled planners as it runs OMPL's: each run
     solved exactly, their progress properties (iterations, best cost) named and sampled."""
     from ompl import tools as ot
+
+    monkeypatch.chdir(tmp_path)  # the benchmark writes its console log in the working folder
 
     from rs_ompl.compiled.connect_planner import ReedsSheppRRTConnect
     from rs_ompl.compiled.planner import ReedsSheppRRTstar
