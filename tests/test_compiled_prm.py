@@ -96,25 +96,8 @@ def _core(name="perpendicular-bay", seed=1):
 
 
 def _dijkstra(n, ends, weights, sources):
-    import heapq
-
-    adj = [[] for _ in range(n)]
-    for (a, b), w in zip(ends.tolist(), weights.tolist(), strict=True):
-        adj[a].append((b, w))
-        adj[b].append((a, w))
-    dist = [math.inf] * n
-    heap = [(0.0, s) for s in sources]
-    for s in sources:
-        dist[s] = 0.0
-    while heap:
-        d, u = heapq.heappop(heap)
-        if d > dist[u]:
-            continue
-        for v, w in adj[u]:
-            if d + w < dist[v]:
-                dist[v] = d + w
-                heapq.heappush(heap, (d + w, v))
-    return np.array(dist)
+    """Costs to come over the undirected roadmap (each edge ``weights`` both ways)."""
+    return _directed_dijkstra(n, ends, weights, weights, sources)
 
 
 def test_roadmap_connects_k_nearest_and_the_search_is_shortest():
