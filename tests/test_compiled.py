@@ -391,40 +391,97 @@ def test_the_optimizer_reads_the_compiled_trees_vertices_from_their_arrays(monke
         assert np.allclose(np.cos(turn), 1.0, rtol=0, atol=1e-12)
 
 
-def test_ompls_benchmark_runs_the_compiled_planners(tmp_path, monkeypatch):
-    """``ompl.tools.Benchmark`` runs the three compiled planners as it runs OMPL's: each run
-    solved exactly, their progress properties (iterations, best cost) named and sampled."""
-    from ompl import tools as ot
+BENCHMARK_CHILD = r"""
+import json, sys
+sys.path.insert(0, sys.argv[1])
+from ompl import tools as ot
+from test_compiled import simple_setup
+from rs_ompl.compiled.connect_planner import ReedsSheppRRTConnect
+from rs_ompl.compiled.planner import ReedsSheppRRTstar
+from rs_ompl.compiled.prm_planner import ReedsSheppPRMstar
 
-    monkeypatch.chdir(tmp_path)  # the benchmark writes its console log in the working folder
+kept = []
 
-    from rs_ompl.compiled.connect_planner import ReedsSheppRRTConnect
-    from rs_ompl.compiled.planner import ReedsSheppRRTstar
-    from rs_ompl.compiled.prm_planner import ReedsSheppPRMstar
+def make(si, world):
+    kept.extend(cls(si, world, 0.0436) for cls in (ReedsSheppPRMstar, ReedsSheppRRTConnect))
+    return ReedsSheppRRTstar(si, world, 0.0436)
 
-    kept = []
+ss, planner, _ = simple_setup(make)
+bench = ot.Benchmark(ss, "compiled planners")
+for p in (planner, *kept):
+    bench.addPlanner(p)
+# 12 runs a planner, sampled every 5 ms: without CompiledPlanner._after_solve this deadlocked
+# on every try (the sampler holds OMPL's lock waiting for the GIL)
+request = ot.Benchmark.Request(0.15, 4096.0, 12, 0.005)
+request.displayProgress = False
+bench.benchmark(request)
+out = {}
+for p in bench.getRecordedExperimentData().planners:
+    out[p.name] = {"runs": [{e.key(): e.data() for e in r} for r in p.runs],
+                   "names": list(p.progressPropertyNames),
+                   "samples": [[{e.key(): e.data() for e in s} for s in run]
+                               for run in p.runsProgressData]}
+print(json.dumps(out))
+"""
 
-    def make(si, world):
-        kept.extend(cls(si, world, 0.0436) for cls in (ReedsSheppPRMstar, ReedsSheppRRTConnect))
-        return ReedsSheppRRTstar(si, world, 0.0436)
 
-    ss, planner, _ = simple_setup(make)
-    bench = ot.Benchmark(ss, "compiled planners")
-    for p in (planner, *kept):
-        bench.addPlanner(p)
-    request = ot.Benchmark.Request(1.0, 4096.0, 1)
-    request.displayProgress = False
-    bench.benchmark(request)
-    planners = bench.getRecordedExperimentData().planners
-    assert [p.name for p in planners] == ["geometric_RSRRTstar", "geometric_RSPRMstar",
-                                          "geometric_RSRRTConnect"]
-    for p in planners:
-        run = {e.key(): e.data() for e in p.runs[0]}
-        assert run["solved BOOLEAN"] == "1" and run["approximate solution BOOLEAN"] == "0", p.name
-        assert float(run["solution length REAL"]) > 0, p.name
-        names = list(p.progressPropertyNames)
-        assert {"iterations INTEGER", "best cost REAL"} <= set(names), p.name
-        if p.name != "geometric_RSRRTConnect":  # it returns at its first solution, before
-            # the benchmark's first sample; the others plan to the limit
-            samples = [{e.key(): e.data() for e in s} for s in p.runsProgressData[0]]
-            assert samples and int(samples[-1]["iterations INTEGER"]) > 0, p.name
+def test_ompls_benchmark_runs_the_compiled_planners(tmp_path):
+    """``ompl.tools.Benchmark`` runs the three compiled planners as it runs OMPL's, without
+    deadlocking on its progress sampler (a child process, so that a deadlock fails the test
+    instead of hanging the suite): every run solved exactly, the progress properties named
+    and sampled."""
+    import json
+    import subprocess
+    import sys
+
+    try:  # a hang guard, not a timing assertion (36 runs of 0.15 s; cold kernels compile)
+        proc = subprocess.run([sys.executable, "-c", BENCHMARK_CHILD, str(Path(__file__).parent)],
+                              cwd=tmp_path, capture_output=True, text=True, timeout=900)
+    except subprocess.TimeoutExpired:
+        pytest.fail("ompl.tools.Benchmark did not return: a deadlock with its sampler thread")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    planners = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert list(planners) == ["geometric_RSRRTstar", "geometric_RSPRMstar",
+                              "geometric_RSRRTConnect"]
+    for name, p in planners.items():
+        assert len(p["runs"]) == 12, name
+        for run in p["runs"]:
+            assert run["solved BOOLEAN"] == "1", name
+            assert run["approximate solution BOOLEAN"] == "0", name
+            assert float(run["solution length REAL"]) > 0, name
+        assert {"iterations INTEGER", "best cost REAL"} <= set(p["names"]), name
+        if name != "geometric_RSRRTConnect":  # it returns at its first solution, often
+            # before the first sample; the others plan to the limit
+            assert all(run and int(run[-1]["iterations INTEGER"]) > 0
+                       for run in p["samples"]), name
+
+
+def test_solve_waits_for_a_progress_sample_only_when_another_thread_samples(monkeypatch):
+    """Without a sampler thread (SimpleSetup, plan()) solve returns without waiting; once
+    another thread has read the progress properties, it returns right after that thread's
+    next complete sample (both properties read, "iterations INTEGER" last)."""
+    import threading
+
+    from rs_ompl.compiled import base
+
+    ss, planner, _ = _simple_setup()
+    naps = []
+    monkeypatch.setattr(base.time, "sleep", lambda s: naps.append(s) or threading.Event().wait(s))
+    ss.solve(0.1)
+    assert naps == [] and not planner._sampled_off_thread
+
+    def sample(delay):
+        threading.Event().wait(delay)
+        planner._progress("1", False)
+        planner._progress("2", True)
+
+    reader = threading.Thread(target=sample, args=(0.0,))
+    reader.start()
+    reader.join()
+    assert planner._sampled_off_thread
+    reader = threading.Thread(target=sample, args=(0.05,))
+    reader.start()
+    before = planner._samples
+    planner._after_solve()
+    assert planner._samples == before + 1 and naps  # it waited for that sample
+    reader.join()

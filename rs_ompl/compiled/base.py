@@ -5,12 +5,18 @@ work is done by a compiled core (a tree or a roadmap) built in ``setup``."""
 from __future__ import annotations
 
 import math
+import threading
+import time
 
 from ..ompl_plugin.compat import ob, og, set_pose
 from ..ompl_plugin.objective import WeightedLengthObjective
 from ..ompl_plugin.state_space import GeometricReedsSheppStateSpace
 from ..rs.cost import Cost
 from ..world.collision import World
+
+# The longest solve() waits for the next progress sample of another thread (see
+# CompiledPlanner._after_solve); OMPL's Benchmark samples every 50 ms by default.
+SAMPLE_WAIT = 1.0
 
 
 class CompiledPlanner(ob.Planner):
@@ -42,10 +48,37 @@ class CompiledPlanner(ob.Planner):
         self._core = None
         self._starts = 0
         self._data_states: list = []
-        self.addPlannerProgressProperty("iterations INTEGER", ob.PlannerProgressProperty(
-            lambda: str(self.iterations)))
+        self._samples = 0  # progress samples completed (each reads both properties)
+        self._sampled_off_thread = False  # read by another thread: OMPL's Benchmark samples
         self.addPlannerProgressProperty("best cost REAL", ob.PlannerProgressProperty(
-            lambda: str(self.best_cost)))
+            lambda: self._progress(str(self.best_cost), False)))
+        self.addPlannerProgressProperty("iterations INTEGER", ob.PlannerProgressProperty(
+            lambda: self._progress(str(self.iterations), True)))
+
+    def _progress(self, value: str, last: bool) -> str:
+        """A progress property's value; ``last``: the property OMPL reads last in a sample
+        (its map is ordered by name: "best cost REAL", then "iterations INTEGER")."""
+        if threading.get_ident() != threading.main_thread().ident:
+            self._sampled_off_thread = True
+        if last:
+            self._samples += 1
+        return value
+
+    def _after_solve(self) -> None:
+        """Return from ``solve`` just after a progress sample, when another thread samples.
+
+        OMPL's ``Benchmark`` samples the properties in a thread of its own, under a lock
+        (``RunPlanner::collectProgressProperties``), and once ``solve`` returns it takes that
+        lock from this thread, which holds Python's GIL until the benchmark call returns. A
+        sample that started after this thread last ran Python waits for the GIL while
+        holding the lock: both wait forever (seen: every time with 30 runs sampled every
+        10 ms). Returning right after a sample leaves the sampler asleep for its period
+        (OMPL's default 50 ms) while the lock is taken. At most :data:`SAMPLE_WAIT` seconds."""
+        if not self._sampled_off_thread:
+            return
+        seen, deadline = self._samples, time.perf_counter() + SAMPLE_WAIT
+        while self._samples == seen and time.perf_counter() < deadline:
+            time.sleep(0.0005)  # the GIL released for the sampler
 
     @property
     def iterations(self) -> int:
@@ -122,15 +155,17 @@ class CompiledPlanner(ob.Planner):
     def _hand_over(self, pdef, poses, exact: bool, gap: float):
         """The path through ``poses`` to the problem definition, exact or approximate at
         ``gap`` from the goal; the status OMPL's planners return (TIMEOUT without poses)."""
-        if len(poses) == 0:
-            return ob.PlannerStatus(ob.PlannerStatus.TIMEOUT)
-        path = og.PathGeometric(self.getSpaceInformation())
-        for pose in poses:
-            state = self._state(pose)  # alive while the path copies it
-            path.append(state())
-        pdef.addSolutionPath(path, not exact, 0.0 if exact else gap, self.getName())
-        return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION if exact
-                                else ob.PlannerStatus.APPROXIMATE_SOLUTION)
+        status = ob.PlannerStatus.TIMEOUT
+        if len(poses) > 0:
+            path = og.PathGeometric(self.getSpaceInformation())
+            for pose in poses:
+                state = self._state(pose)  # alive while the path copies it
+                path.append(state())
+            pdef.addSolutionPath(path, not exact, 0.0 if exact else gap, self.getName())
+            status = ob.PlannerStatus.EXACT_SOLUTION if exact else \
+                ob.PlannerStatus.APPROXIMATE_SOLUTION
+        self._after_solve()  # the last thing before OMPL's code runs again
+        return ob.PlannerStatus(status)
 
     def _add_vertices(self, data, poses, starts: set, goals: set) -> None:
         """Every pose as a vertex of the planner data ``data`` (indices in ``starts`` as start
