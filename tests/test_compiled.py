@@ -403,33 +403,31 @@ from rs_ompl.compiled.prm_planner import ReedsSheppPRMstar
 kept = []
 
 def make(si, world):
-    kept.extend(cls(si, world, 0.0436) for cls in (ReedsSheppPRMstar, ReedsSheppRRTConnect))
-    return ReedsSheppRRTstar(si, world, 0.0436)
+    kept.extend(cls(si, world, 0.0436, progress=False)
+                for cls in (ReedsSheppPRMstar, ReedsSheppRRTConnect))
+    return ReedsSheppRRTstar(si, world, 0.0436, progress=False)
 
 ss, planner, _ = simple_setup(make)
 bench = ot.Benchmark(ss, "compiled planners")
 for p in (planner, *kept):
     bench.addPlanner(p)
-# 12 runs a planner, sampled every 5 ms: without CompiledPlanner._after_solve this deadlocked
-# on every try (the sampler holds OMPL's lock waiting for the GIL)
+# 12 runs a planner, sampled every 5 ms: with progress properties this deadlocked on every
+# try (the sampler thread holds OMPL's lock waiting for the GIL; docs/compiled.md)
 request = ot.Benchmark.Request(0.15, 4096.0, 12, 0.005)
 request.displayProgress = False
 bench.benchmark(request)
 out = {}
 for p in bench.getRecordedExperimentData().planners:
     out[p.name] = {"runs": [{e.key(): e.data() for e in r} for r in p.runs],
-                   "names": list(p.progressPropertyNames),
-                   "samples": [[{e.key(): e.data() for e in s} for s in run]
-                               for run in p.runsProgressData]}
+                   "names": list(p.progressPropertyNames)}
 print(json.dumps(out))
 """
 
 
-def test_ompls_benchmark_runs_the_compiled_planners(tmp_path):
-    """``ompl.tools.Benchmark`` runs the three compiled planners as it runs OMPL's, without
-    deadlocking on its progress sampler (a child process, so that a deadlock fails the test
-    instead of hanging the suite): every run solved exactly, the progress properties named
-    and sampled."""
+def test_ompls_benchmark_runs_the_compiled_planners_without_progress_properties(tmp_path):
+    """``ompl.tools.Benchmark`` runs the three compiled planners made with ``progress=False``
+    as it runs OMPL's (a child process, so that a deadlock fails the test instead of hanging
+    the suite): every run solved exactly; no progress properties, so no sampler thread."""
     import json
     import subprocess
     import sys
@@ -444,44 +442,23 @@ def test_ompls_benchmark_runs_the_compiled_planners(tmp_path):
     assert list(planners) == ["geometric_RSRRTstar", "geometric_RSPRMstar",
                               "geometric_RSRRTConnect"]
     for name, p in planners.items():
-        assert len(p["runs"]) == 12, name
+        assert len(p["runs"]) == 12 and p["names"] == ["time REAL"], name  # OMPL's own only
         for run in p["runs"]:
             assert run["solved BOOLEAN"] == "1", name
             assert run["approximate solution BOOLEAN"] == "0", name
             assert float(run["solution length REAL"]) > 0, name
-        assert {"iterations INTEGER", "best cost REAL"} <= set(p["names"]), name
-        if name != "geometric_RSRRTConnect":  # it returns at its first solution, often
-            # before the first sample; the others plan to the limit
-            assert all(run and int(run[-1]["iterations INTEGER"]) > 0
-                       for run in p["samples"]), name
 
 
-def test_solve_waits_for_a_progress_sample_only_when_another_thread_samples(monkeypatch):
-    """Without a sampler thread (SimpleSetup, plan()) solve returns without waiting; once
-    another thread has read the progress properties, it returns right after that thread's
-    next complete sample (both properties read, "iterations INTEGER" last)."""
-    import threading
+def test_progress_properties_unless_turned_off():
+    """Each compiled planner has OMPL's progress properties ``iterations INTEGER`` and ``best
+    cost REAL`` by default (plan()'s monitor reads them) and none with ``progress=False``."""
+    from rs_ompl.compiled.connect_planner import ReedsSheppRRTConnect
+    from rs_ompl.compiled.planner import ReedsSheppRRTstar
+    from rs_ompl.compiled.prm_planner import ReedsSheppPRMstar
 
-    from rs_ompl.compiled import base
-
-    ss, planner, _ = _simple_setup()
-    naps = []
-    monkeypatch.setattr(base.time, "sleep", lambda s: naps.append(s) or threading.Event().wait(s))
-    ss.solve(0.1)
-    assert naps == [] and not planner._sampled_off_thread
-
-    def sample(delay):
-        threading.Event().wait(delay)
-        planner._progress("1", False)
-        planner._progress("2", True)
-
-    reader = threading.Thread(target=sample, args=(0.0,))
-    reader.start()
-    reader.join()
-    assert planner._sampled_off_thread
-    reader = threading.Thread(target=sample, args=(0.05,))
-    reader.start()
-    before = planner._samples
-    planner._after_solve()
-    assert planner._samples == before + 1 and naps  # it waited for that sample
-    reader.join()
+    for cls in (ReedsSheppRRTstar, ReedsSheppPRMstar, ReedsSheppRRTConnect):
+        _, on, _ = simple_setup(lambda si, w, c=cls: c(si, w, 0.0436))
+        _, off, _ = simple_setup(lambda si, w, c=cls: c(si, w, 0.0436, progress=False))
+        assert sorted(on.getPlannerProgressProperties().keys()) == \
+            ["best cost REAL", "iterations INTEGER"], cls
+        assert len(off.getPlannerProgressProperties()) == 0, cls

@@ -5,18 +5,12 @@ work is done by a compiled core (a tree or a roadmap) built in ``setup``."""
 from __future__ import annotations
 
 import math
-import threading
-import time
 
 from ..ompl_plugin.compat import ob, og, set_pose
 from ..ompl_plugin.objective import WeightedLengthObjective
 from ..ompl_plugin.state_space import GeometricReedsSheppStateSpace
 from ..rs.cost import Cost
 from ..world.collision import World
-
-# The longest solve() waits for the next progress sample of another thread (see
-# CompiledPlanner._after_solve); OMPL's Benchmark samples every 50 ms by default.
-SAMPLE_WAIT = 1.0
 
 
 class CompiledPlanner(ob.Planner):
@@ -26,12 +20,14 @@ class CompiledPlanner(ob.Planner):
     ``si``: space information of a :class:`GeometricReedsSheppStateSpace` with bounds;
     ``world``: the :class:`rs_ompl.world.World` its validity checker uses; ``step``: the
     motion validator's ``max_gap`` (metres). Progress properties ``iterations INTEGER`` and
-    ``best cost REAL``; ``iteration_limit`` stops it after that many iterations in all.
+    ``best cost REAL`` (``progress=False``: none, for ``ompl.tools.Benchmark``, whose sampler
+    thread can deadlock with progress properties written in Python: docs/compiled.md);
+    ``iteration_limit`` stops it after that many iterations in all.
     Subclasses give ``_build()`` (their compiled core, with ``iterations`` and
     ``best_cost``) and may extend :meth:`clear`.
     """
 
-    def __init__(self, si, world: World, step: float, name: str):
+    def __init__(self, si, world: World, step: float, name: str, progress: bool = True):
         super().__init__(si, name)
         space = si.getStateSpace()
         if not isinstance(space, GeometricReedsSheppStateSpace):
@@ -48,37 +44,11 @@ class CompiledPlanner(ob.Planner):
         self._core = None
         self._starts = 0
         self._data_states: list = []
-        self._samples = 0  # progress samples completed (each reads both properties)
-        self._sampled_off_thread = False  # read by another thread: OMPL's Benchmark samples
-        self.addPlannerProgressProperty("best cost REAL", ob.PlannerProgressProperty(
-            lambda: self._progress(str(self.best_cost), False)))
-        self.addPlannerProgressProperty("iterations INTEGER", ob.PlannerProgressProperty(
-            lambda: self._progress(str(self.iterations), True)))
-
-    def _progress(self, value: str, last: bool) -> str:
-        """A progress property's value; ``last``: the property OMPL reads last in a sample
-        (its map is ordered by name: "best cost REAL", then "iterations INTEGER")."""
-        if threading.get_ident() != threading.main_thread().ident:
-            self._sampled_off_thread = True
-        if last:
-            self._samples += 1
-        return value
-
-    def _after_solve(self) -> None:
-        """Return from ``solve`` just after a progress sample, when another thread samples.
-
-        OMPL's ``Benchmark`` samples the properties in a thread of its own, under a lock
-        (``RunPlanner::collectProgressProperties``), and once ``solve`` returns it takes that
-        lock from this thread, which holds Python's GIL until the benchmark call returns. A
-        sample that started after this thread last ran Python waits for the GIL while
-        holding the lock: both wait forever (seen: every time with 30 runs sampled every
-        10 ms). Returning right after a sample leaves the sampler asleep for its period
-        (OMPL's default 50 ms) while the lock is taken. At most :data:`SAMPLE_WAIT` seconds."""
-        if not self._sampled_off_thread:
-            return
-        seen, deadline = self._samples, time.perf_counter() + SAMPLE_WAIT
-        while self._samples == seen and time.perf_counter() < deadline:
-            time.sleep(0.0005)  # the GIL released for the sampler
+        if progress:
+            self.addPlannerProgressProperty("iterations INTEGER", ob.PlannerProgressProperty(
+                lambda: str(self.iterations)))
+            self.addPlannerProgressProperty("best cost REAL", ob.PlannerProgressProperty(
+                lambda: str(self.best_cost)))
 
     @property
     def iterations(self) -> int:
@@ -164,7 +134,6 @@ class CompiledPlanner(ob.Planner):
             pdef.addSolutionPath(path, not exact, 0.0 if exact else gap, self.getName())
             status = ob.PlannerStatus.EXACT_SOLUTION if exact else \
                 ob.PlannerStatus.APPROXIMATE_SOLUTION
-        self._after_solve()  # the last thing before OMPL's code runs again
         return ob.PlannerStatus(status)
 
     def _add_vertices(self, data, poses, starts: set, goals: set) -> None:

@@ -35,8 +35,9 @@ class ReedsSheppRRTConnect(CompiledPlanner):
     :meth:`set_params` (``range``, ``seed``).
     """
 
-    def __init__(self, si, world: World, step: float, name: str = "RSRRTConnect"):
-        super().__init__(si, world, step, name)
+    def __init__(self, si, world: World, step: float, name: str = "RSRRTConnect",
+                 progress: bool = True):
+        super().__init__(si, world, step, name, progress)
         self.range = 0.0
         self._goals = 0
 

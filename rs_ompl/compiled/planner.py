@@ -48,8 +48,9 @@ class ReedsSheppRRTstar(CompiledPlanner):
     (``range``, ``goal_bias``, ``rewire_factor``, ``seed``).
     """
 
-    def __init__(self, si, world: World, step: float, name: str = "RSRRTstar"):
-        super().__init__(si, world, step, name)
+    def __init__(self, si, world: World, step: float, name: str = "RSRRTstar",
+                 progress: bool = True):
+        super().__init__(si, world, step, name, progress)
         self.range = 0.0
         self.goal_bias = 0.05
         self.rewire_factor = 1.1

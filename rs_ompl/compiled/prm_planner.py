@@ -33,8 +33,9 @@ class ReedsSheppPRMstar(CompiledPlanner):
     that apply: its ``max_nearest_neighbors`` is removed by the star strategy).
     """
 
-    def __init__(self, si, world: World, step: float, name: str = "RSPRMstar"):
-        super().__init__(si, world, step, name)
+    def __init__(self, si, world: World, step: float, name: str = "RSPRMstar",
+                 progress: bool = True):
+        super().__init__(si, world, step, name, progress)
         self._goal_poses: set[tuple[float, float, float]] = set()
 
     def hasParam(self, name: str) -> bool:  # noqa: N802 - ompl.base.ParamSet's name
