@@ -33,6 +33,9 @@ import sys
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from compiled_planners import scene_files  # noqa: E402 - this folder's: that benchmark's scenes
+
 CHILD = r"""
 import json, os, signal, sys, threading, time
 from rs_ompl.ompl_plugin.compat import seed_rng
@@ -89,14 +92,6 @@ for path in files:
                           "delay": delay, "latency": back - sent[0] if sent else None,
                           "stopped_early": not sent or back < sent[0]}), flush=True)
 """
-
-
-def scene_files(names: list[str], tpcap: str | None) -> list[str]:
-    from rs_ompl.world.bundled import bundled_scenes, resolve_scene, tpcap_cases
-
-    files = [str(resolve_scene(n)) for n in names] if names else \
-        [str(p) for p in bundled_scenes()]
-    return files + ([str(p) for p in tpcap_cases(tpcap)] if tpcap else [])
 
 
 def run_planner(planner: str, limits, seeds, files) -> list[dict]:

@@ -64,7 +64,9 @@ OMPL_HEADERS = Path("/usr/include/ompl-1.5")
 EQUAL_ITERATIONS_TIME = 600.0
 
 
-def _scene_files(names, tpcap: str | None) -> list[str]:
+def scene_files(names, tpcap: str | None) -> list[str]:
+    """The files of the bundled scenes ``names`` (all of them by default) and of TPCAP cases
+    1-12 in the folder ``tpcap``, in case order (also used by benchmarks/compiled_limits.py)."""
     from rs_ompl.world.bundled import bundled_scenes, resolve_scene
 
     files = [str(resolve_scene(n)) for n in names] if names else \
@@ -304,7 +306,7 @@ def main() -> None:
     specs = [{"scene": Path(f).stem, "scene_file": f, "seed": seed, "config": c,
               "time": args.time, "iterations": args.iterations, "binary": str(binary),
               "parking_cost": args.parking_cost}
-             for f in _scene_files(args.scenes, args.tpcap) for seed in args.seeds
+             for f in scene_files(args.scenes, args.tpcap) for seed in args.seeds
              for c in args.configs if c != "cpp" or binary is not None]
     rows = []
     context = multiprocessing.get_context("spawn")

@@ -462,3 +462,18 @@ def test_progress_properties_unless_turned_off():
         assert sorted(on.getPlannerProgressProperties().keys()) == \
             ["best cost REAL", "iterations INTEGER"], cls
         assert len(off.getPlannerProgressProperties()) == 0, cls
+
+
+def test_rrtstar_refuses_weights_changed_since_its_tree_grew():
+    """A tree grown with the path length is not priced again: an objective with other weights
+    afterwards is a ValueError naming the objective (clear() first)."""
+    from rs_ompl import Cost
+    from rs_ompl.ompl_plugin.objective import WeightedLengthObjective
+
+    ss, planner, _ = _simple_setup()
+    ss.solve(0.1)
+    ss.setOptimizationObjective(WeightedLengthObjective(ss.getSpaceInformation(),
+                                                        lambda a, b: 1.0, (Cost(1, 3), False)))
+    with pytest.raises(ValueError, match="^objective: its weights changed since the tree was "
+                                         "grown"):
+        ss.solve(0.1)

@@ -75,8 +75,9 @@ def test_k_nearest_ties_go_to_the_lower_index():
     assert m == 3 and list(out[:3]) == [1, 3, 4] and not dist[:3].any()
 
 
-def _core(name="perpendicular-bay", seed=1):
-    """A core on a bundled scene with its start and goal, its kernels compiled first (a
+def _core(name="perpendicular-bay", seed=1, **settings):
+    """A core on a bundled scene with its start and goal (``settings``: more of
+    :class:`PRMstarCore`'s arguments, such as ``cost``), its kernels compiled first (a
     first compilation inside a search would count as search time)."""
     from rs_ompl.compiled.footprint import obstacles
     from rs_ompl.compiled.prm_core import PRMstarCore, warm_up
@@ -89,7 +90,7 @@ def _core(name="perpendicular-bay", seed=1):
     scene = load_any(resolve_scene(name))
     world = World(scene, padding=0.05)
     core = PRMstarCore(obstacles(*world.prefilter_arrays), scene.bounds,
-                       scene.vehicle.turning_radius, 0.0436, seed, world.collides)
+                       scene.vehicle.turning_radius, 0.0436, seed, world.collides, **settings)
     core.add_start(scene.start)
     core.add_goal(scene.goal)
     return scene, core
@@ -245,19 +246,10 @@ def test_a_weighted_roadmap_prices_each_direction_and_its_path_is_the_cheapest(
     from the goal milestones to the starts, so a -> b is driven b -> a), and the path found
     is the cheapest over the roadmap (Dijkstra on those prices)."""
     from rs_ompl import Cost
-    from rs_ompl.compiled.footprint import obstacles
-    from rs_ompl.compiled.prm_core import PRMstarCore
 
-    scene, plain = _core()
-    from rs_ompl.world.collision import World
-
-    world = World(scene, padding=0.05)
     cost = Cost(reverse, cusp)
-    core = PRMstarCore(obstacles(*world.prefilter_arrays), scene.bounds,
-                       scene.vehicle.turning_radius, 0.0436, 1, world.collides, cost=cost,
-                       backwards=backwards)
-    core.add_start(scene.start)
-    core.add_goal(scene.goal)
+    scene, plain = _core()
+    _, core = _core(cost=cost, backwards=backwards)
     for c in (plain, core):
         c.run(lambda: False, max_iterations=600)
     poses, ends, weights = core.edges()

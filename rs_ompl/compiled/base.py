@@ -105,6 +105,13 @@ class CompiledPlanner(ob.Planner):
         raise TypeError(f"objective: {self.getName()} optimises path length or shortest words "
                         f"priced by a cost, got {type(objective).__name__}")
 
+    def _check_weights(self, grown: tuple[Cost, bool], what: str) -> None:
+        """ValueError when the objective's weights (:meth:`_weights`) are no longer ``grown``,
+        those the ``what`` (tree, roadmap) was grown with."""
+        if self._weights() != grown:
+            raise ValueError(f"objective: its weights changed since the {what} was grown "
+                             "(call clear() first)")
+
     def _goal_states(self, pdef) -> list:
         """The states of ``pdef``'s goal (a ``GoalState`` or ``GoalStates``; TypeError for
         other goals)."""
@@ -125,16 +132,15 @@ class CompiledPlanner(ob.Planner):
     def _hand_over(self, pdef, poses, exact: bool, gap: float):
         """The path through ``poses`` to the problem definition, exact or approximate at
         ``gap`` from the goal; the status OMPL's planners return (TIMEOUT without poses)."""
-        status = ob.PlannerStatus.TIMEOUT
-        if len(poses) > 0:
-            path = og.PathGeometric(self.getSpaceInformation())
-            for pose in poses:
-                state = self._state(pose)  # alive while the path copies it
-                path.append(state())
-            pdef.addSolutionPath(path, not exact, 0.0 if exact else gap, self.getName())
-            status = ob.PlannerStatus.EXACT_SOLUTION if exact else \
-                ob.PlannerStatus.APPROXIMATE_SOLUTION
-        return ob.PlannerStatus(status)
+        if len(poses) == 0:
+            return ob.PlannerStatus(ob.PlannerStatus.TIMEOUT)
+        path = og.PathGeometric(self.getSpaceInformation())
+        for pose in poses:
+            state = self._state(pose)  # alive while the path copies it
+            path.append(state())
+        pdef.addSolutionPath(path, not exact, 0.0 if exact else gap, self.getName())
+        return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION if exact
+                                else ob.PlannerStatus.APPROXIMATE_SOLUTION)
 
     def _add_vertices(self, data, poses, starts: set, goals: set) -> None:
         """Every pose as a vertex of the planner data ``data`` (indices in ``starts`` as start

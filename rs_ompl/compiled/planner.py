@@ -98,9 +98,8 @@ class ReedsSheppRRTstar(CompiledPlanner):
         self._core.set_goals(np.array(poses, dtype=float).reshape(-1, 3),
                              pdef.getGoal().getThreshold())
         if pdef.hasOptimizationObjective():
-            if self._weights() != (self._core.settings.cost, self._core.settings.backwards):
-                raise ValueError("objective: its weights changed since the tree was grown "
-                                 "(call clear() first)")
+            self._check_weights((self._core.settings.cost, self._core.settings.backwards),
+                                "tree")
             objective = pdef.getOptimizationObjective()
             self._core.params[K.COST_TOL] = objective.getCostThreshold().value()
 

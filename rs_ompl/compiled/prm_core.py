@@ -6,9 +6,9 @@ Ctrl-C, an iteration budget) is honoured between chunks; an iteration that meets
 FCL can settle returns to Python, which asks ``collides`` for the poses in one batch (as
 :class:`rs_ompl.compiled.core.RRTstarCore` does: the same method) and runs it again. Between
 chunks, once a start and a goal milestone share a component, the shortest path over the
-roadmap is searched (:mod:`rs_ompl.compiled.prm_search`; the cheapest one under a weighted
-cost) while searching has taken at most
-:data:`SEARCH_SHARE` of the run; the run ends with a search of the final roadmap.
+roadmap (the cheapest one under a weighted cost) is searched
+(:mod:`rs_ompl.compiled.prm_search`) while searching has taken at most :data:`SEARCH_SHARE`
+of the run; the run ends with a search of the final roadmap.
 """
 
 from __future__ import annotations

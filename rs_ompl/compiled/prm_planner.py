@@ -66,9 +66,7 @@ class ReedsSheppPRMstar(CompiledPlanner):
     def _check_objective(self, pdef) -> float:
         """The objective's cost threshold (0 without an objective); ValueError when its
         weights differ from the roadmap's (TypeError for an objective it does not offer)."""
-        if (self._core.cost, self._core.backwards) != self._weights():
-            raise ValueError("objective: its weights changed since the roadmap was grown "
-                             "(call clear() first)")
+        self._check_weights((self._core.cost, self._core.backwards), "roadmap")
         if not pdef.hasOptimizationObjective():
             return 0.0
         return pdef.getOptimizationObjective().getCostThreshold().value()
