@@ -407,13 +407,21 @@ def make(si, world):
                 for cls in (ReedsSheppPRMstar, ReedsSheppRRTConnect))
     return ReedsSheppRRTstar(si, world, 0.0436, progress=False)
 
+def bounded(planner):
+    # seeded and stopped by iterations, not by the benchmark's time: the outcome does not
+    # depend on the machine's speed (a cold numba cache made 0.15 s runs unsolved in CI)
+    planner.set_params({"seed": 3})
+    planner.iteration_limit = 3000
+    return planner
+
 ss, planner, _ = simple_setup(make)
 bench = ot.Benchmark(ss, "compiled planners")
 for p in (planner, *kept):
-    bench.addPlanner(p)
+    bench.addPlanner(bounded(p))
 # 12 runs a planner, sampled every 5 ms: with progress properties this deadlocked on every
-# try (the sampler thread holds OMPL's lock waiting for the GIL; docs/compiled.md)
-request = ot.Benchmark.Request(0.15, 4096.0, 12, 0.005)
+# try (the sampler thread holds OMPL's lock waiting for the GIL; docs/compiled.md); the
+# time limit is a cap the iteration limit comes well before
+request = ot.Benchmark.Request(120.0, 4096.0, 12, 0.005)
 request.displayProgress = False
 bench.benchmark(request)
 out = {}
@@ -432,7 +440,7 @@ def test_ompls_benchmark_runs_the_compiled_planners_without_progress_properties(
     import subprocess
     import sys
 
-    try:  # a hang guard, not a timing assertion (36 runs of 0.15 s; cold kernels compile)
+    try:  # a hang guard, not a timing assertion (36 runs of 3000 iterations at most)
         proc = subprocess.run([sys.executable, "-c", BENCHMARK_CHILD, str(Path(__file__).parent)],
                               cwd=tmp_path, capture_output=True, text=True, timeout=900)
     except subprocess.TimeoutExpired:

@@ -54,16 +54,17 @@ def test_signal_in_a_sweep_ends_the_workers_and_keeps_finished_runs(tmp_path, si
                   "--no-report", "--out", str(tmp_path / "out")], tmp_path)
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline and proc.poll() is None and not (
-            runs.is_dir() and len(list(runs.glob("*.json"))) >= 1):
+            runs.is_dir() and len(list(runs.glob("[!.]*.json"))) >= 1):
         time.sleep(0.05)
-    kept_before = {f.name for f in runs.glob("*.json")}
+    # finished records only: a record being written is a hidden temporary file, renamed
+    kept_before = {f.name for f in runs.glob("[!.]*.json")}
     proc.send_signal(signum)
     out, err = proc.communicate(timeout=120)
     time.sleep(0.2)
     assert proc.returncode == code, err
     assert "Traceback" not in err and "finished runs are kept" in err.splitlines()[-1]
     assert processes_naming(str(scene)) == []
-    kept = {f.name for f in runs.glob("*.json")}
+    kept = {f.name for f in runs.glob("[!.]*.json")}
     assert kept_before <= kept and kept
     assert all(not json.loads((runs / k).read_text()).get("error") for k in kept)
     assert not list(runs.glob(".*"))  # no temporary record left
